@@ -1,0 +1,1 @@
+target_sources(seedbed_calibration PRIVATE response_surface.cc)

@@ -1,0 +1,23 @@
+// Subcommands of `seedbed`. Each lives in its own cmd_<name>.cc and adds itself to the app.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+namespace seedbed::cli {
+
+// Options every config-driven subcommand takes: the YAML file and --set overrides.
+struct ConfigArgs {
+  std::string path;
+  std::vector<std::string> overrides;
+};
+// Adds CONFIG (positional, required unless `required` is false) and --set key.path=value.
+void AddConfigArgs(CLI::App& sub, ConfigArgs& args, bool required = true);
+// Adds --threads N (default: all cores) and applies it before the command runs.
+void AddThreadsOption(CLI::App& sub, int& threads);
+// Sets the OpenMP thread count (0 = leave the default).
+void ApplyThreads(int threads);
+
+}  // namespace seedbed::cli

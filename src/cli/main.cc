@@ -1,0 +1,57 @@
+// seedbed: the command-line program. Exit codes: 0 success, 1 usage error, 2 bad input
+// (seedbed::Error), 3 internal error.
+#include <omp.h>
+
+#include <cstdio>
+
+#include "seedbed/core/error.h"
+#include "seedbed/core/log.h"
+#include "seedbed/core/version.h"
+#include "src/cli/commands.h"
+
+namespace seedbed::cli {
+
+void AddConfigArgs(CLI::App& sub, ConfigArgs& args, bool required) {
+  auto* opt = sub.add_option("config", args.path, "YAML config file")->check(CLI::ExistingFile);
+  if (required) opt->required();
+  sub.add_option("--set", args.overrides, "Override a config value: --set key.path=value")
+      ->type_name("KEY=VALUE")
+      ->allow_extra_args(false);
+}
+
+void AddThreadsOption(CLI::App& sub, int& threads) {
+  sub.add_option("--threads,-j", threads, "Worker threads (default: all cores)")
+      ->check(CLI::NonNegativeNumber);
+}
+
+void ApplyThreads(int threads) {
+  if (threads > 0) omp_set_num_threads(threads);
+}
+
+}  // namespace seedbed::cli
+
+int main(int argc, char** argv) {
+  CLI::App app{"seedbed: discrete-element simulation of seedbed compaction"};
+  app.set_version_flag("--version", std::string("seedbed ") + seedbed::kVersion);
+  bool quiet = false, verbose = false;
+  app.add_flag("--quiet,-q", quiet, "Only print errors");
+  app.add_flag("--verbose,-v", verbose, "Print debug messages");
+  app.require_subcommand(1);
+  app.parse_complete_callback([&] {
+    using seedbed::log::Level;
+    seedbed::log::SetLevel(quiet ? Level::kError : verbose ? Level::kDebug : Level::kInfo);
+  });
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const seedbed::Error& e) {
+    seedbed::log::Write(seedbed::log::Level::kError, e.what());
+    return 2;
+  } catch (const seedbed::InternalError& e) {
+    seedbed::log::Write(seedbed::log::Level::kError, std::string("internal error: ") + e.what());
+    return 3;
+  }
+  return 0;
+}

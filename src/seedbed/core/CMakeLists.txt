@@ -1,0 +1,2 @@
+# Sources of seedbed::core.
+target_sources(seedbed PRIVATE config.cc log.cc progress.cc)
