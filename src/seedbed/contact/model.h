@@ -63,7 +63,6 @@ class ParamReader {
 struct PairContext {
   Material a;                    // particle material
   Material b;                    // other particle's, or the geometry's, material
-  bool b_is_geometry = false;
   PairCoefficients coefficients;
   const ParamReader* params = nullptr;
 };
