@@ -1,1 +1,1 @@
-target_sources(seedbed_calibration PRIVATE response_surface.cc)
+target_sources(seedbed_calibration PRIVATE response_surface.cc curve_fit.cc)
