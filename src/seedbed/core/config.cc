@@ -72,8 +72,8 @@ void ApplyOverride(YAML::Node root, const std::string& text, const std::string& 
     bool last = i + 1 == parts.size();
     if (node.IsSequence()) {
       if (!IsIndex(part) || std::stoul(part) >= node.size()) {
-        Fail("--set '", text, "': '", part, "' is not an index of the sequence (size ",
-             node.size(), ") in ", origin);
+        Fail("--set '", text, "': '", part, "' is not an index of the sequence (size ", node.size(),
+             ") in ", origin);
       }
       std::size_t index = std::stoul(part);
       if (last) {
@@ -293,10 +293,10 @@ T Config::As() const {
   return Convert<T>(node_, path_);
 }
 
-#define SEEDBED_CONFIG_INSTANTIATE(T)                                       \
-  template T Config::Get<T>(std::string_view, const T&) const;              \
-  template T Config::Require<T>(std::string_view) const;                    \
-  template std::optional<T> Config::Optional<T>(std::string_view) const;    \
+#define SEEDBED_CONFIG_INSTANTIATE(T)                                    \
+  template T Config::Get<T>(std::string_view, const T&) const;           \
+  template T Config::Require<T>(std::string_view) const;                 \
+  template std::optional<T> Config::Optional<T>(std::string_view) const; \
   template T Config::As<T>() const;
 
 SEEDBED_CONFIG_INSTANTIATE(double)
@@ -353,7 +353,8 @@ void Config::MarkUsed() const {
     if (node.IsMap()) {
       for (const auto& kv : node) stack.push_back({kv.second, Join(path, kv.first.Scalar())});
     } else if (node.IsSequence()) {
-      for (std::size_t i = 0; i < node.size(); ++i) stack.push_back({node[i], StrCat(path, ".", i)});
+      for (std::size_t i = 0; i < node.size(); ++i)
+        stack.push_back({node[i], StrCat(path, ".", i)});
     }
   }
 }
@@ -383,7 +384,8 @@ void Config::CheckAllUsed() const {
             if (d < best_d) best_d = d, best = cand;
           }
           Fail(state_->origin, ": unknown key '", path, "'",
-               best.empty() ? std::string() : StrCat(" (did you mean '", Join(item.path, best), "'?)"));
+               best.empty() ? std::string()
+                            : StrCat(" (did you mean '", Join(item.path, best), "'?)"));
         }
         children.push_back({kv.second, path});
       }

@@ -38,9 +38,9 @@ template <class... Args>
 }  // namespace seedbed
 
 // Internal invariant: throws InternalError with file and line. Not for user input.
-#define SEEDBED_ASSERT(cond)                                                             \
-  do {                                                                                   \
-    if (!(cond))                                                                         \
-      throw ::seedbed::InternalError(                                                    \
+#define SEEDBED_ASSERT(cond)                                                                  \
+  do {                                                                                        \
+    if (!(cond))                                                                              \
+      throw ::seedbed::InternalError(                                                         \
           ::seedbed::StrCat(__FILE__, ":", __LINE__, ": internal invariant failed: " #cond)); \
   } while (false)

@@ -1,1 +1,2 @@
 # Sources of seedbed::dynamics.
+target_sources(seedbed PRIVATE integrator.cc world.cc)

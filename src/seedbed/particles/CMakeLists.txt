@@ -1,1 +1,2 @@
 # Sources of seedbed::particles.
+target_sources(seedbed PRIVATE particle_store.cc)

@@ -1,0 +1,109 @@
+// The neighbour list: every sphere pair and sphere-geometry pair that can touch before the next
+// rebuild (LAMMPS/LIGGGHTS-style skin).
+//
+// Build() asks the broadphase for overlapping clump boxes (each box enlarged by half the skin),
+// expands each clump pair into the pairs of their child spheres whose surfaces are closer than
+// the skin, and sorts all pairs by PairKey. Between rebuilds the lists are reused and only exact
+// overlaps are recomputed; NeedsRebuild() says when some sphere, or some geometry, has moved more
+// than half the skin since the last build, which is exactly when a pair outside the list could
+// have come into contact.
+//
+// Positions are never wrapped: a pair stores the periodic image of b relative to a, and the
+// separation is d = x_b - x_a + image * period (sphere-geometry: x_sphere + image * period is
+// the image next to the geometry). Results therefore do not depend on when the list was built.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "seedbed/collision/aabb.h"
+#include "seedbed/collision/broadphase.h"
+#include "seedbed/collision/contact_key.h"
+#include "seedbed/geometry/geometry.h"
+#include "seedbed/particles/particle_store.h"
+
+namespace seedbed::collision {
+
+struct SpherePair {
+  std::int32_t sphere_a;
+  std::int32_t sphere_b;
+  std::int32_t clump_a;
+  std::int32_t clump_b;
+  std::int32_t image;  // periods added to b
+};
+
+struct GeometryPair {
+  std::int32_t sphere;
+  std::int32_t clump;
+  std::int32_t geometry;
+  std::int32_t image;  // periods added to the sphere
+};
+
+// A contiguous run of pairs of one interaction class.
+struct ClassRange {
+  std::uint32_t pair_class;
+  std::int32_t begin;
+  std::int32_t end;
+};
+
+// Interaction class of two materials (symmetric), and of a particle material with a geometry's.
+struct PairClassTable {
+  int num_materials = 0;
+  std::vector<std::int32_t> cls;  // num_materials^2, -1 where no contact law is defined
+  std::int32_t Of(int m1, int m2) const { return cls[m1 * num_materials + m2]; }
+};
+
+// Which clump appears in which pair, for the deterministic per-clump force sum: entry =
+// 4 * pair index + role (0: side a of a sphere pair, 1: side b, 2: the sphere of a geometry pair).
+struct Incidence {
+  std::vector<std::int32_t> offsets;  // NumClumps() + 1
+  std::vector<std::uint32_t> entries;
+};
+
+class NeighborList {
+ public:
+  struct Options {
+    double skin = 0.0015;  // [m]
+  };
+  explicit NeighborList(const Options& options) : options_(options) {}
+
+  // Rebuilds everything from the current state. Throws seedbed::Error if two materials that
+  // meet have no contact law (naming both).
+  void Build(const particles::ParticleStore& store, std::span<const geometry::Geometry> geometries,
+             Broadphase& broadphase, const PairClassTable& classes,
+             const std::vector<std::string>& material_names);
+  bool NeedsRebuild(const particles::ParticleStore& store,
+                    std::span<const geometry::Geometry> geometries) const;
+
+  const std::vector<SpherePair>& sphere_pairs() const { return sphere_pairs_; }
+  const std::vector<PairKey>& sphere_keys() const { return sphere_keys_; }
+  const std::vector<ClassRange>& sphere_ranges() const { return sphere_ranges_; }
+  const std::vector<GeometryPair>& geometry_pairs() const { return geometry_pairs_; }
+  const std::vector<PairKey>& geometry_keys() const { return geometry_keys_; }
+  const std::vector<ClassRange>& geometry_ranges() const { return geometry_ranges_; }
+  const Incidence& incidence() const { return incidence_; }
+  Vec3 Period() const { return period_; }
+  double skin() const { return options_.skin; }
+  std::int64_t num_builds() const { return num_builds_; }
+  std::size_t num_body_pairs() const { return body_pairs_.size(); }
+
+ private:
+  Options options_;
+  Vec3 period_ = Vec3::Zero();
+  std::vector<BodyPair> body_pairs_;
+  std::vector<Aabb> clump_boxes_;
+  std::vector<Aabb> geometry_boxes_;
+  std::vector<SpherePair> sphere_pairs_;
+  std::vector<PairKey> sphere_keys_;
+  std::vector<ClassRange> sphere_ranges_;
+  std::vector<GeometryPair> geometry_pairs_;
+  std::vector<PairKey> geometry_keys_;
+  std::vector<ClassRange> geometry_ranges_;
+  Incidence incidence_;
+  std::vector<Vec3> sphere_reference_;    // sphere centres at the last build
+  std::vector<Vec3> geometry_reference_;  // geometry positions at the last build
+  std::int64_t num_builds_ = 0;
+};
+
+}  // namespace seedbed::collision

@@ -1,0 +1,208 @@
+#include "seedbed/contact/force_pass.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+namespace seedbed::contact {
+
+void PairForces::Resize(std::size_t n, bool with_power) {
+  force.resize(n);
+  torque_a.resize(n);
+  torque_b.resize(n);
+  power.resize(with_power ? n : 0);
+}
+
+namespace {
+
+struct Block {
+  std::array<ContactState, ForcePass::kBlock> states;
+  std::array<ContactResult, ForcePass::kBlock> results;
+  std::array<std::int32_t, ForcePass::kBlock> index;
+  std::array<Vec3, ForcePass::kBlock> arm_a;
+  std::array<Vec3, ForcePass::kBlock> arm_b;
+};
+
+// Blocks of one class range, in order: [range.begin + k * kBlock, ...).
+struct Task {
+  const collision::ClassRange* range;
+  std::int32_t begin;
+  std::int32_t end;
+};
+
+std::vector<Task> MakeTasks(const std::vector<collision::ClassRange>& ranges) {
+  std::vector<Task> tasks;
+  for (const auto& r : ranges) {
+    for (std::int32_t b = r.begin; b < r.end; b += ForcePass::kBlock) {
+      tasks.push_back({&r, b, std::min(r.end, b + ForcePass::kBlock)});
+    }
+  }
+  return tasks;
+}
+
+}  // namespace
+
+ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
+                              std::span<const geometry::Geometry> geometries,
+                              const collision::NeighborList& list, double dt,
+                              HistoryStore& sphere_history, HistoryStore& geometry_history,
+                              PairForces& sphere_forces, PairForces& geometry_forces) const {
+  const auto& pairs = list.sphere_pairs();
+  const auto& gpairs = list.geometry_pairs();
+  sphere_forces.Resize(pairs.size(), false);
+  geometry_forces.Resize(gpairs.size(), true);
+  const Vec3 period = list.Period();
+  const std::vector<Task> tasks = MakeTasks(list.sphere_ranges());
+  const std::vector<Task> gtasks = MakeTasks(list.geometry_ranges());
+  const int n_tasks = static_cast<int>(tasks.size());
+  const int n_gtasks = static_cast<int>(gtasks.size());
+  std::int64_t n_contacts = 0, n_gcontacts = 0;
+  double max_rel = 0;
+  double narrow_s = 0, model_s = 0;
+  using Clock = std::chrono::steady_clock;
+  auto seconds = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+
+#pragma omp parallel reduction(+ : n_contacts, n_gcontacts, narrow_s, model_s) \
+    reduction(max : max_rel) if (n_tasks + n_gtasks > 2)
+  {
+    Block blk;
+#pragma omp for schedule(dynamic, 4) nowait
+    for (int t = 0; t < n_tasks; ++t) {
+      const Task& task = tasks[t];
+      const auto t0 = Clock::now();
+      int n = 0;
+      for (std::int32_t k = task.begin; k < task.end; ++k) {
+        const collision::SpherePair& p = pairs[k];
+        const particles::SpherePose& sa = store.sphere_world[p.sphere_a];
+        const particles::SpherePose& sb = store.sphere_world[p.sphere_b];
+        const Vec3 shift = p.image * period;
+        const Vec3 d = sb.centre + shift - sa.centre;
+        const double dist2 = d.squaredNorm();
+        const double rsum = sa.radius + sb.radius;
+        if (dist2 >= rsum * rsum) {
+          if (sphere_history.Active(k)) sphere_history.Reset(k);
+          sphere_forces.force[k].setZero();
+          sphere_forces.torque_a[k].setZero();
+          sphere_forces.torque_b[k].setZero();
+          continue;
+        }
+        const double dist = std::sqrt(dist2);
+        const Vec3 normal = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
+        const double overlap = rsum - dist;
+        const Vec3 point = sa.centre + normal * (sa.radius - 0.5 * overlap);
+        const int A = p.clump_a, B = p.clump_b;
+        const Vec3 arm_a = point - store.position[A];
+        const Vec3 arm_b = point - (store.position[B] + shift);
+        const Vec3& wa = store.angular_velocity[A];
+        const Vec3& wb = store.angular_velocity[B];
+        ContactState& s = blk.states[n];
+        s.overlap = overlap;
+        s.normal = normal;
+        s.v_rel = (store.velocity[B] + wb.cross(arm_b)) - (store.velocity[A] + wa.cross(arm_a));
+        s.omega_a = wa;
+        s.omega_b = wb;
+        s.arm_a = arm_a.norm();
+        s.arm_b = arm_b.norm();
+        s.radius_a = sa.radius;
+        s.radius_b = sb.radius;
+        s.r_eff = sa.radius * sb.radius / rsum;
+        s.m_eff = store.mass[A] * store.mass[B] / (store.mass[A] + store.mass[B]);
+        s.dt = dt;
+        s.history = sphere_history.Slots(k);
+        sphere_history.SetActive(k);
+        blk.index[n] = k;
+        blk.arm_a[n] = arm_a;
+        blk.arm_b[n] = arm_b;
+        max_rel = std::max(max_rel, overlap / std::min(sa.radius, sb.radius));
+        ++n;
+      }
+      const auto t1 = Clock::now();
+      narrow_s += seconds(t0, t1);
+      if (n == 0) continue;
+      models_[task.range->pair_class]->Evaluate({blk.states.data(), static_cast<std::size_t>(n)},
+                                                {blk.results.data(), static_cast<std::size_t>(n)});
+      model_s += seconds(t1, Clock::now());
+      for (int j = 0; j < n; ++j) {
+        const int k = blk.index[j];
+        const Vec3& f = blk.results[j].force;
+        sphere_forces.force[k] = f;
+        sphere_forces.torque_a[k] = blk.results[j].torque_a - blk.arm_a[j].cross(f);
+        sphere_forces.torque_b[k] = blk.results[j].torque_b + blk.arm_b[j].cross(f);
+      }
+      n_contacts += n;
+    }
+
+#pragma omp for schedule(dynamic, 4)
+    for (int t = 0; t < n_gtasks; ++t) {
+      const Task& task = gtasks[t];
+      const auto t0 = Clock::now();
+      int n = 0;
+      for (std::int32_t k = task.begin; k < task.end; ++k) {
+        const collision::GeometryPair& p = gpairs[k];
+        const geometry::Geometry& g = geometries[p.geometry];
+        const particles::SpherePose& sa = store.sphere_world[p.sphere];
+        const Vec3 shift = p.image * period;
+        const Vec3 centre = sa.centre + shift;
+        const geometry::SurfaceDistance sd = g.DistanceWorld(centre);
+        if (sd.distance >= sa.radius) {
+          if (geometry_history.Active(k)) geometry_history.Reset(k);
+          geometry_forces.force[k].setZero();
+          geometry_forces.torque_a[k].setZero();
+          geometry_forces.torque_b[k].setZero();
+          geometry_forces.power[k] = 0;
+          continue;
+        }
+        const double overlap = sa.radius - sd.distance;
+        const Vec3 normal = -sd.normal;  // from the sphere into the geometry
+        const Vec3 point = centre + normal * (sa.radius - 0.5 * overlap);
+        const int C = p.clump;
+        const Vec3 arm_a = point - (store.position[C] + shift);
+        const Vec3& wa = store.angular_velocity[C];
+        ContactState& s = blk.states[n];
+        s.overlap = overlap;
+        s.normal = normal;
+        const Vec3 v_surface = g.SurfaceVelocity(point);
+        s.v_rel = v_surface - (store.velocity[C] + wa.cross(arm_a));
+        s.omega_a = wa;
+        s.omega_b = g.motion.spin;
+        s.arm_a = arm_a.norm();
+        s.arm_b = 0;
+        s.radius_a = sa.radius;
+        s.radius_b = 0;
+        s.r_eff = sa.radius;
+        s.m_eff = store.mass[C];
+        s.dt = dt;
+        s.history = geometry_history.Slots(k);
+        geometry_history.SetActive(k);
+        blk.index[n] = k;
+        blk.arm_a[n] = arm_a;
+        blk.arm_b[n] = point - g.position;
+        max_rel = std::max(max_rel, overlap / sa.radius);
+        ++n;
+      }
+      const auto t1 = Clock::now();
+      narrow_s += seconds(t0, t1);
+      if (n == 0) continue;
+      models_[task.range->pair_class]->Evaluate({blk.states.data(), static_cast<std::size_t>(n)},
+                                                {blk.results.data(), static_cast<std::size_t>(n)});
+      model_s += seconds(t1, Clock::now());
+      for (int j = 0; j < n; ++j) {
+        const int k = blk.index[j];
+        const Vec3& f = blk.results[j].force;
+        const geometry::Geometry& g = geometries[gpairs[k].geometry];
+        geometry_forces.force[k] = f;
+        geometry_forces.torque_a[k] = blk.results[j].torque_a - blk.arm_a[j].cross(f);
+        geometry_forces.torque_b[k] = blk.results[j].torque_b + blk.arm_b[j].cross(f);
+        // The particle receives -f at the contact point, which moves with the geometry surface.
+        geometry_forces.power[k] = -f.dot(g.SurfaceVelocity(g.position + blk.arm_b[j]));
+      }
+      n_gcontacts += n;
+    }
+  }
+  return {n_contacts, n_gcontacts, max_rel, narrow_s, model_s};
+}
+
+}  // namespace seedbed::contact

@@ -1,0 +1,58 @@
+// Per-contact history in one flat buffer (DESIGN decision 4), keyed by the sphere-pair key.
+//
+// The store mirrors a sorted key list (the neighbour list's): entry i belongs to keys[i] and has
+// `stride` doubles plus an "active" flag. Remap() moves the store to a new key list by a merge of
+// the two sorted lists, so the history of a contact survives neighbour-list rebuilds; entries of
+// new keys start inactive and zeroed. The force pass zeroes and deactivates an entry as soon as
+// its contact separates, so a contact that ends and starts again begins afresh.
+//
+// Checkpoints carry only active entries (ActiveEntries()); Restore() hands them back and the
+// next Remap() places them.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "seedbed/collision/contact_key.h"
+
+namespace seedbed::contact {
+
+class HistoryStore {
+ public:
+  explicit HistoryStore(int stride = 0) : stride_(stride) {}
+
+  void SetStride(int stride);
+  int stride() const { return stride_; }
+  std::size_t size() const { return keys_.size(); }
+
+  // Moves the store to `keys` (strictly increasing). Active entries whose key is absent from
+  // `keys` are dropped (they were separated by more than the skin, so they cannot be touching).
+  void Remap(std::span<const collision::PairKey> keys);
+
+  double* Slots(std::size_t i) { return values_.data() + i * stride_; }
+  const double* Slots(std::size_t i) const { return values_.data() + i * stride_; }
+  bool Active(std::size_t i) const { return active_[i] != 0; }
+  void SetActive(std::size_t i) { active_[i] = 1; }
+  // Zeroes the slots and clears the flag.
+  void Reset(std::size_t i);
+  std::size_t NumActive() const;
+
+  struct Entries {
+    std::vector<collision::PairKey> keys;
+    std::vector<double> values;  // keys.size() * stride
+  };
+  Entries ActiveEntries() const;
+  // Entries to place at the next Remap (after loading a checkpoint). Throws seedbed::Error if
+  // the value count does not match keys x stride.
+  void Restore(Entries entries);
+
+ private:
+  int stride_;
+  std::vector<collision::PairKey> keys_;
+  std::vector<double> values_;
+  std::vector<std::uint8_t> active_;
+  Entries pending_;
+};
+
+}  // namespace seedbed::contact

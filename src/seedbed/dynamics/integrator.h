@@ -1,0 +1,38 @@
+// Rigid-clump time integration.
+//
+// Translation: symplectic (semi-implicit) Euler, v += (F/m + g) dt, x += v dt, with the forces
+// of the current positions and velocities. It is the position-Verlet/leapfrog family: second
+// order in positions, symplectic, and it needs nothing but the state (x, v) to restart.
+//
+// Rotation: angular momentum L (world frame) is kicked by the torque, L += tau dt; then the clump
+// rotates freely for dt with the symmetric splitting of the free rigid body into rotations about
+// its principal axes, R1(dt/2) R2(dt/2) R3(dt) R2(dt/2) R1(dt/2) (Dullweber, Leimkuhler and
+// McLachlan 1997, the NO_SQUISH scheme of Miller et al. 2002). Each sub-rotation is exact, so L
+// is conserved to rounding without torque and the kinetic energy error stays bounded (O(dt^2),
+// no drift). The gyroscopic term is contained in the free rotation. Spheres (equal moments)
+// rotate exactly about w = L / I. Angular velocity is always derived, w = R I^-1 R^T L.
+//
+// Both are per clump with no shared writes, so results do not depend on the thread count.
+#pragma once
+
+#include <span>
+
+#include "seedbed/collision/neighbor_list.h"
+#include "seedbed/contact/force_pass.h"
+#include "seedbed/particles/particle_store.h"
+
+namespace seedbed::dynamics {
+
+// store.force and store.torque := sum of the pair results of each clump, in pair order.
+void AccumulatePairForces(const collision::Incidence& incidence,
+                          const contact::PairForces& sphere_forces,
+                          const contact::PairForces& geometry_forces,
+                          particles::ParticleStore& store);
+
+// One step of dt [s] under the accumulated forces plus gravity [m/s^2].
+void Integrate(particles::ParticleStore& store, const Vec3& gravity, double dt);
+
+// Free rotation of one body for dt: updates q (body -> world) with L fixed. Exposed for tests.
+void RotateFree(Quat& q, const Vec3& inertia, const Vec3& angular_momentum, double dt);
+
+}  // namespace seedbed::dynamics

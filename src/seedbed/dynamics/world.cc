@@ -1,0 +1,218 @@
+#include "seedbed/dynamics/world.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "seedbed/core/error.h"
+#include "seedbed/core/log.h"
+#include "seedbed/dynamics/integrator.h"
+
+namespace seedbed::dynamics {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
+int ContactSetup::HistoryStride() const {
+  int stride = 0;
+  for (const auto* m : models) stride = std::max(stride, m->HistorySize());
+  return stride;
+}
+
+World::World(const WorldOptions& options, ContactSetup setup)
+    : options_(options),
+      setup_(std::move(setup)),
+      list_({options.skin}),
+      force_pass_(setup_.models) {
+  if (!(options_.dt > 0) || !std::isfinite(options_.dt)) {
+    Fail("time step = ", options_.dt, " s: must be > 0");
+  }
+  if (!(options_.skin > 0)) Fail("collision.skin = ", options_.skin, " m: must be > 0");
+  for (int i = 0; i < 3; ++i) {
+    if (!(options_.domain.hi[i] > options_.domain.lo[i])) {
+      Fail("domain: max must exceed min on every axis (axis ", i, ")");
+    }
+  }
+  if (setup_.classes.num_materials != static_cast<int>(setup_.materials.size())) {
+    throw InternalError("ContactSetup: class table and material list disagree");
+  }
+  for (auto cls : setup_.classes.cls) {
+    if (cls >= static_cast<int>(setup_.models.size())) {
+      throw InternalError("ContactSetup: class without a model");
+    }
+  }
+  collision::Broadphase::Options bo;
+  bo.algorithm = options_.broadphase;
+  bo.world = options_.domain;
+  bo.periodic = options_.periodic;
+  broadphase_ = std::make_unique<collision::Broadphase>(bo);
+  const int stride = setup_.HistoryStride();
+  sphere_history_.SetStride(stride);
+  geometry_history_.SetStride(stride);
+}
+
+World::~World() = default;
+
+int World::AddClump(const particles::ClumpSpec& spec) {
+  if (spec.material < 0 || spec.material >= static_cast<int>(setup_.materials.size())) {
+    Fail("clump material index ", spec.material, " is not a defined material");
+  }
+  topology_changed_ = true;
+  return store_.AddClump(spec);
+}
+
+void World::RemoveClumps(const std::function<bool(int)>& remove) {
+  std::vector<int> map = store_.RemoveIf(remove);
+  broadphase_->RemoveClumps(map);
+  topology_changed_ = true;
+}
+
+int World::AddGeometry(geometry::Geometry g) {
+  if (FindGeometry(g.name) >= 0) Fail("geometry '", g.name, "' is defined twice");
+  if (g.material < 0 || g.material >= static_cast<int>(setup_.materials.size())) {
+    Fail("geometry '", g.name, "': material index ", g.material, " is not defined");
+  }
+  g.rotation = g.orientation.normalized().toRotationMatrix();
+  g.position = g.motion.PositionAt(time());
+  g.velocity = g.motion.VelocityAt(time());
+  if (g.shape.kind() != geometry::Shape::Kind::kPlane && g.motion.spin.squaredNorm() > 0) {
+    const Vec3 axis = g.rotation.col(2);
+    if (g.motion.spin.cross(axis).norm() > 1e-9 * g.motion.spin.norm()) {
+      Fail("geometry '", g.name, "': spin must be about the shape's symmetry axis");
+    }
+  }
+  geometries_.push_back(std::move(g));
+  topology_changed_ = true;
+  return static_cast<int>(geometries_.size()) - 1;
+}
+
+int World::FindGeometry(const std::string& name) const {
+  for (std::size_t i = 0; i < geometries_.size(); ++i) {
+    if (geometries_[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void World::RestoreClock(double start_time, std::int64_t step) {
+  start_time_ = start_time;
+  step_ = step;
+  topology_changed_ = true;
+}
+
+void World::UpdateGeometry(double t) {
+  for (auto& g : geometries_) {
+    g.position = g.motion.PositionAt(t);
+    g.velocity = g.motion.VelocityAt(t);
+  }
+}
+
+void World::HandleExits() {
+  const auto& d = options_.domain;
+  const int per = options_.periodic.axis;
+  std::vector<int> out;
+  for (std::size_t i = 0; i < store_.NumClumps(); ++i) {
+    const Vec3& x = store_.position[i];
+    for (int ax = 0; ax < 3; ++ax) {
+      if (ax == per) continue;
+      if (x[ax] < d.lo[ax] || x[ax] > d.hi[ax]) {
+        out.push_back(static_cast<int>(i));
+        break;
+      }
+    }
+  }
+  if (out.empty()) return;
+  if (options_.on_exit == WorldOptions::OnExit::kError) {
+    const int i = out.front();
+    Fail("clump id ", store_.id[i], " left the domain at t = ", time(), " s (position ",
+         store_.position[i].transpose(), ")");
+  }
+  std::vector<char> flag(store_.NumClumps(), 0);
+  for (int i : out) flag[i] = 1;
+  RemoveClumps([&](int i) { return flag[i] != 0; });
+  num_removed_ += static_cast<std::int64_t>(out.size());
+  log::Debug("removed ", out.size(), " clumps that left the domain at t = ", time(), " s");
+}
+
+void World::Rebuild() {
+  HandleExits();
+  broadphase_->SyncBodies(store_, static_cast<int>(geometries_.size()));
+  std::vector<std::string> names;
+  for (const auto& m : setup_.materials) names.push_back(m.name);
+  list_.Build(store_, geometries_, *broadphase_, setup_.classes, names);
+  sphere_history_.Remap(list_.sphere_keys());
+  geometry_history_.Remap(list_.geometry_keys());
+  topology_changed_ = false;
+}
+
+void World::Step() {
+  const double t = time();
+  UpdateGeometry(t);
+  if (!ledger_.started) {
+    ledger_.started = true;
+    ledger_.initial_mechanical = ComputeEnergies().Mechanical();
+  }
+
+  auto t0 = Clock::now();
+  if (topology_changed_ || list_.NeedsRebuild(store_, geometries_)) Rebuild();
+  times_.broadphase += Since(t0);
+
+  t0 = Clock::now();
+  stats_ = force_pass_.Run(store_, geometries_, list_, options_.dt, sphere_history_,
+                           geometry_history_, sphere_forces_, geometry_forces_);
+  const double pass = Since(t0);
+  const double busy = stats_.narrowphase_s + stats_.model_s;
+  const double model_share = busy > 0 ? stats_.model_s / busy : 0;
+  times_.forces += pass * model_share;
+  times_.narrowphase += pass * (1 - model_share);
+
+  t0 = Clock::now();
+  AccumulatePairForces(list_.incidence(), sphere_forces_, geometry_forces_, store_);
+  for (auto& g : geometries_) g.wrench = geometry::Wrench{};
+  const auto& gpairs = list_.geometry_pairs();
+  double power = 0;
+  for (std::size_t k = 0; k < gpairs.size(); ++k) {
+    geometry::Wrench& w = geometries_[gpairs[k].geometry].wrench;
+    if (geometry_history_.Active(k) || geometry_forces_.force[k].squaredNorm() > 0) {
+      w.force += geometry_forces_.force[k];
+      w.torque += geometry_forces_.torque_b[k];
+      ++w.contacts;
+      power += geometry_forces_.power[k];
+    }
+  }
+  for (auto& g : geometries_) g.work = 0;
+  ledger_.geometry_work += power * options_.dt;
+  times_.accumulate += Since(t0);
+
+  t0 = Clock::now();
+  Integrate(store_, options_.gravity, options_.dt);
+  store_.UpdateSphereWorld();
+  ++step_;
+  times_.integrate += Since(t0);
+}
+
+void World::Run(std::int64_t steps, const std::function<void(World&)>& after_step) {
+  for (std::int64_t i = 0; i < steps; ++i) {
+    Step();
+    if (after_step) after_step(*this);
+  }
+}
+
+Energies World::ComputeEnergies() const {
+  Energies e;
+  for (std::size_t i = 0; i < store_.NumClumps(); ++i) {
+    e.kinetic_translational += 0.5 * store_.mass[i] * store_.velocity[i].squaredNorm();
+    e.kinetic_rotational += 0.5 * store_.angular_velocity[i].dot(store_.angular_momentum[i]);
+    e.potential -= store_.mass[i] * options_.gravity.dot(store_.position[i]);
+  }
+  e.geometry_work = ledger_.geometry_work;
+  if (ledger_.started) {
+    e.contact_absorbed = e.geometry_work - (e.Mechanical() - ledger_.initial_mechanical);
+  }
+  return e;
+}
+
+}  // namespace seedbed::dynamics

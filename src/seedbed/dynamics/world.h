@@ -1,0 +1,150 @@
+// World: the particles, the geometry and one time step (DESIGN, "the shape of one time step").
+//
+// Step():
+//   1. geometry     kinematic bodies move to their prescribed position at t;
+//   2. collision    if some sphere or geometry moved more than half the skin since the last
+//                   build (or clumps were added/removed): Bullet broadphase -> neighbour list,
+//                   contact history re-keyed;
+//   3. contact      exact overlaps of every listed pair, contact models -> per-pair forces;
+//   4. dynamics     per-clump sums in pair order, gravity, integration to t + dt;
+// then the step counter advances. Sensors and output read the world between steps.
+//
+// Everything is deterministic: same input, same bits, for any number of OpenMP threads.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "seedbed/collision/broadphase.h"
+#include "seedbed/collision/neighbor_list.h"
+#include "seedbed/contact/force_pass.h"
+#include "seedbed/contact/history_store.h"
+#include "seedbed/contact/model.h"
+#include "seedbed/geometry/geometry.h"
+#include "seedbed/particles/particle_store.h"
+
+namespace seedbed::dynamics {
+
+// The contact laws of a run: interaction class per material pair and one model per class.
+struct ContactSetup {
+  std::vector<contact::Material> materials;
+  collision::PairClassTable classes;
+  std::vector<const contact::ContactModel*> models;  // per class, not owned
+  std::vector<std::string> class_names;              // "soil-soil", for messages
+  int HistoryStride() const;
+};
+
+struct WorldOptions {
+  double dt = 0;              // time step [s]
+  Vec3 gravity{0, 0, -9.81};  // [m/s^2]
+  double skin = 0.0015;       // neighbour-list skin [m]
+  collision::BroadphaseAlgorithm broadphase = collision::BroadphaseAlgorithm::kSweepAndPrune;
+  collision::Aabb domain;            // [m]; clumps whose centre leaves it are handled by on_exit
+  collision::PeriodicAxis periodic;  // at most one periodic axis
+  enum class OnExit { kRemove, kError } on_exit = OnExit::kRemove;
+};
+
+// Wall-clock seconds per stage, summed over steps (forces and narrowphase are thread-seconds
+// inside the force pass, scaled to wall time by the pass's own wall time).
+struct StageTimes {
+  double broadphase = 0;   // neighbour-list rebuilds (Bullet broadphase + pair expansion)
+  double narrowphase = 0;  // exact overlaps and contact kinematics
+  double forces = 0;       // contact models
+  double accumulate = 0;   // per-clump force sums and geometry sensors
+  double integrate = 0;    // time integration and sphere positions
+  double Total() const { return broadphase + narrowphase + forces + accumulate + integrate; }
+};
+
+struct Energies {
+  double kinetic_translational = 0;  // [J]
+  double kinetic_rotational = 0;     // [J]
+  double potential = 0;              // gravitational, relative to the origin [J]
+  double geometry_work = 0;          // work done on the particles by geometry since t0 [J]
+  // Energy taken up by the contacts since t0 (stored in deformed contacts plus dissipated by
+  // damping, friction and plasticity): geometry_work - change of kinetic and potential energy.
+  double contact_absorbed = 0;
+  double Mechanical() const { return kinetic_translational + kinetic_rotational + potential; }
+};
+
+class World {
+ public:
+  // Throws seedbed::Error for invalid options (dt <= 0, skin <= 0, empty domain...).
+  World(const WorldOptions& options, ContactSetup setup);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  int AddClump(const particles::ClumpSpec& spec);
+  // Removes clumps for which remove(index) is true; their contacts end.
+  void RemoveClumps(const std::function<bool(int)>& remove);
+  int AddGeometry(geometry::Geometry g);
+  int FindGeometry(const std::string& name) const;  // -1 if absent
+
+  void Step();
+  // `steps` steps, calling after_step (if given) after each.
+  void Run(std::int64_t steps, const std::function<void(World&)>& after_step = {});
+
+  double time() const { return start_time_ + static_cast<double>(step_) * options_.dt; }
+  std::int64_t step() const { return step_; }
+  double dt() const { return options_.dt; }
+  const WorldOptions& options() const { return options_; }
+  const ContactSetup& contact_setup() const { return setup_; }
+
+  particles::ParticleStore& store() { return store_; }
+  const particles::ParticleStore& store() const { return store_; }
+  std::vector<geometry::Geometry>& geometries() { return geometries_; }
+  const std::vector<geometry::Geometry>& geometries() const { return geometries_; }
+
+  Energies ComputeEnergies() const;
+  const StageTimes& stage_times() const { return times_; }
+  const contact::ForcePassStats& last_stats() const { return stats_; }
+  const collision::NeighborList& neighbor_list() const { return list_; }
+  collision::Broadphase& broadphase() { return *broadphase_; }
+  std::int64_t num_removed() const { return num_removed_; }
+
+  // State for checkpoints.
+  contact::HistoryStore& sphere_history() { return sphere_history_; }
+  contact::HistoryStore& geometry_history() { return geometry_history_; }
+  // Sets the clock and the energy bookkeeping (after a restart).
+  void RestoreClock(double start_time, std::int64_t step);
+  double start_time() const { return start_time_; }
+  struct EnergyLedger {
+    bool started = false;
+    double initial_mechanical = 0;  // [J] at the first step
+    double geometry_work = 0;       // [J]
+  };
+  const EnergyLedger& energy_ledger() const { return ledger_; }
+  void RestoreEnergyLedger(const EnergyLedger& ledger) { ledger_ = ledger; }
+  // Forces a neighbour-list rebuild before the next step.
+  void InvalidateNeighborList() { topology_changed_ = true; }
+  // Moves kinematic geometry to time t (done at the start of every step).
+  void UpdateGeometry(double t);
+
+ private:
+  void Rebuild();
+  void HandleExits();
+
+  WorldOptions options_;
+  ContactSetup setup_;
+  particles::ParticleStore store_;
+  std::vector<geometry::Geometry> geometries_;
+  std::unique_ptr<collision::Broadphase> broadphase_;
+  collision::NeighborList list_;
+  contact::HistoryStore sphere_history_;
+  contact::HistoryStore geometry_history_;
+  contact::ForcePass force_pass_;
+  contact::PairForces sphere_forces_;
+  contact::PairForces geometry_forces_;
+  contact::ForcePassStats stats_;
+  StageTimes times_;
+  EnergyLedger ledger_;
+  double start_time_ = 0;
+  std::int64_t step_ = 0;
+  std::int64_t num_removed_ = 0;
+  bool topology_changed_ = true;
+};
+
+}  // namespace seedbed::dynamics

@@ -1,0 +1,139 @@
+#include "seedbed/collision/neighbor_list.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <tuple>
+
+#include "seedbed/core/rng.h"
+#include "tests/fixtures/world_fixtures.h"
+
+namespace seedbed::collision {
+namespace {
+
+using particles::ClumpSpec;
+using particles::ParticleStore;
+
+// Random two- and three-sphere clumps in a box periodic along y.
+ParticleStore RandomClumps(int n, const Vec3& lo, const Vec3& hi, std::uint64_t seed) {
+  ParticleStore store;
+  Rng rng(seed);
+  for (int i = 0; i < n; ++i) {
+    ClumpSpec c;
+    const int k = 1 + static_cast<int>(rng.Index(3));
+    for (int s = 0; s < k; ++s) {
+      c.sphere_centres.push_back(
+          Vec3(rng.Uniform(-0.004, 0.004), rng.Uniform(-0.004, 0.004), rng.Uniform(-0.004, 0.004)));
+      c.sphere_radii.push_back(rng.Uniform(0.003, 0.0075));
+    }
+    c.mass = 1e-3;
+    c.inertia = Vec3(1e-8, 2e-8, 3e-8);
+    c.position =
+        Vec3(rng.Uniform(lo.x(), hi.x()), rng.Uniform(lo.y(), hi.y()), rng.Uniform(lo.z(), hi.z()));
+    c.orientation = Quat(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+    store.AddClump(c);
+  }
+  return store;
+}
+
+class NeighborListTest : public ::testing::TestWithParam<BroadphaseAlgorithm> {};
+
+TEST_P(NeighborListTest, MatchesBruteForceWithPeriodicImages) {
+  const Vec3 lo(0, 0, 0), hi(0.12, 0.1, 0.08);
+  ParticleStore store = RandomClumps(600, lo, hi, 7);
+  // Push some clumps across the seam in unwrapped coordinates.
+  for (std::size_t i = 0; i < store.NumClumps(); i += 7)
+    store.position[i].y() += 0.1 * (i % 3 ? 1 : -2);
+  store.UpdateSphereWorld();
+
+  Broadphase::Options bo;
+  bo.algorithm = GetParam();
+  bo.world = {lo, hi};
+  bo.periodic = {1, 0.0, 0.1};
+  Broadphase bp(bo);
+  bp.SyncBodies(store, 0);
+  const double skin = 0.001;
+  NeighborList list({skin});
+  PairClassTable classes{1, {0}};
+  list.Build(store, {}, bp, classes, {"soil"});
+
+  const double L = 0.1;
+  std::set<std::tuple<int, int, int>> expected;
+  for (std::size_t p = 0; p < store.NumSpheres(); ++p) {
+    for (std::size_t q = 0; q < store.NumSpheres(); ++q) {
+      const int A = store.sphere_clump[p], B = store.sphere_clump[q];
+      if (store.id[A] >= store.id[B]) continue;
+      const Vec3 d0 = store.sphere_world[q].centre - store.sphere_world[p].centre;
+      const int image = -static_cast<int>(std::lround(d0.y() / L));
+      const Vec3 d = d0 + Vec3(0, image * L, 0);
+      const double reach = store.sphere_radius[p] + store.sphere_radius[q] + skin;
+      if (d.squaredNorm() < reach * reach)
+        expected.insert({static_cast<int>(p), static_cast<int>(q), image});
+    }
+  }
+  std::set<std::tuple<int, int, int>> found;
+  for (const auto& sp : list.sphere_pairs()) found.insert({sp.sphere_a, sp.sphere_b, sp.image});
+  EXPECT_EQ(found.size(), list.sphere_pairs().size()) << "duplicate pairs";
+  EXPECT_EQ(found, expected);
+  EXPECT_GT(bp.NumGhosts(), 0);
+  EXPECT_TRUE(std::is_sorted(list.sphere_keys().begin(), list.sphere_keys().end()));
+
+  // Incidence lists every pair twice, in pair order.
+  EXPECT_EQ(list.incidence().entries.size(), 2 * list.sphere_pairs().size());
+}
+
+TEST_P(NeighborListTest, RebuildTriggerFollowsHalfSkin) {
+  ParticleStore store = RandomClumps(50, Vec3::Zero(), Vec3(0.1, 0.1, 0.1), 3);
+  Broadphase::Options bo;
+  bo.algorithm = GetParam();
+  bo.world = {Vec3::Zero(), Vec3(0.1, 0.1, 0.1)};
+  Broadphase bp(bo);
+  bp.SyncBodies(store, 0);
+  NeighborList list({0.002});
+  list.Build(store, {}, bp, PairClassTable{1, {0}}, {"soil"});
+  EXPECT_FALSE(list.NeedsRebuild(store, {}));
+  store.position[5].x() += 0.00099;
+  store.UpdateSphereWorld();
+  EXPECT_FALSE(list.NeedsRebuild(store, {}));
+  store.position[5].x() += 0.00002;
+  store.UpdateSphereWorld();
+  EXPECT_TRUE(list.NeedsRebuild(store, {}));
+}
+
+INSTANTIATE_TEST_SUITE_P(Algorithms, NeighborListTest,
+                         ::testing::Values(BroadphaseAlgorithm::kSweepAndPrune,
+                                           BroadphaseAlgorithm::kDynamicTree));
+
+TEST(Broadphase, ExactSphereOverlapAgreesWithBulletCompoundContact) {
+  // Two three-sphere clumps pressed together: the deepest child-sphere overlap computed exactly
+  // equals the deepest penetration Bullet's generic compound-compound algorithm reports.
+  ParticleStore store;
+  ClumpSpec c;
+  c.sphere_centres = {Vec3(-0.006, 0, 0), Vec3(0, 0.001, 0), Vec3(0.006, 0, 0.002)};
+  c.sphere_radii = {0.005, 0.006, 0.004};
+  c.mass = 1e-3;
+  c.inertia = Vec3(1e-8, 2e-8, 3e-8);
+  c.position = Vec3(0, 0, 0);
+  store.AddClump(c);
+  c.position = Vec3(0.004, 0.0015, 0.0105);
+  c.orientation = Quat(Eigen::AngleAxisd(0.7, Vec3(0.3, 1, 0.2).normalized()));
+  store.AddClump(c);
+  store.UpdateSphereWorld();
+  double deepest = 0;
+  for (int p = 0; p < 3; ++p) {
+    for (int q = 3; q < 6; ++q) {
+      const double d = (store.sphere_world[q].centre - store.sphere_world[p].centre).norm();
+      deepest = std::max(deepest, store.sphere_radius[p] + store.sphere_radius[q] - d);
+    }
+  }
+  ASSERT_GT(deepest, 1e-4);
+  Broadphase::Options bo;
+  bo.world = {Vec3::Constant(-1), Vec3::Constant(1)};
+  Broadphase bp(bo);
+  bp.SyncBodies(store, 0);
+  EXPECT_NEAR(bp.BulletPenetration(store, 0, 1), deepest, 1e-9);
+}
+
+}  // namespace
+}  // namespace seedbed::collision
