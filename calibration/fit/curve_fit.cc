@@ -153,6 +153,30 @@ std::size_t IndexOf(CurveModel model, std::string_view name) {
 
 }  // namespace
 
+double CurveFit::StdErrorAt(double x) const {
+  const int p = NumParams(model);
+  if (static_cast<int>(params.size()) != p || covariance.rows() != p || covariance.cols() != p) {
+    Fail(label, ": a fit needs ", p, " parameters and a ", p, " x ", p, " covariance");
+  }
+  using Jet = ceres::Jet<double, 3>;
+  Jet q[3];
+  for (int j = 0; j < p; ++j) q[j] = Jet(params[j], j);
+  Jet f;
+  switch (model) {
+    case CurveModel::kExponential:
+      f = ExponentialForm::Eval(q, x);
+      break;
+    case CurveModel::kLinear:
+      f = LinearForm::Eval(q, x);
+      break;
+    case CurveModel::kPower:
+      f = PowerForm::Eval(q, x);
+      break;
+  }
+  const Eigen::VectorXd g = f.v.head(p);
+  return std::sqrt(std::max(0.0, g.dot(covariance * g)));
+}
+
 double CurveFit::Param(std::string_view name) const { return params.at(IndexOf(model, name)); }
 double CurveFit::StdError(std::string_view name) const {
   return std_errors.at(IndexOf(model, name));
@@ -438,8 +462,8 @@ CurveFit FitExponentialOnce(const CurveData& data, ExponentialSign sign, std::st
   const CurveModel model = CurveModel::kExponential;
   CheckData(model, data, label);
   const bool positive = sign == ExponentialSign::kPositive;
-  const char* form =
-      positive ? "a (exp(b x) - 1) with a > 0, b > 0" : "a (exp(b x) - 1) with a < 0, b < 0";
+  const std::string form = Formula(CurveModel::kExponential, data.x_name, data.y_name) +
+                           (positive ? " with a > 0, b > 0" : " with a < 0, b < 0");
   RequireIncreasing(data, label, form);
 
   // Profile the sum of squares over the rate b (a is linear given b), on a log grid of the
@@ -513,7 +537,8 @@ CurveFit FitPowerOnce(const CurveData& data, std::string_view label, Weighting w
                       const FitOptions& options) {
   const CurveModel model = CurveModel::kPower;
   CheckData(model, data, label);
-  const char* form = "A ((1 + x / B)^C - 1) with A < 0, B > 0, C < 0";
+  const std::string form =
+      Formula(CurveModel::kPower, data.x_name, data.y_name) + " with A < 0, B > 0, C < 0";
   RequireIncreasing(data, label, form);
 
   // Grid over B (relative to max|x|) and C, with A solved in closed form at each node.

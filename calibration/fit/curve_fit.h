@@ -103,6 +103,8 @@ struct CurveFit {
   std::vector<double> residuals;  // y_i - f(x_i)
 
   double operator()(double x) const { return EvaluateModel(model, params, x); }
+  // Standard error of the fitted value at x (delta method: sqrt(g' cov g), g = df/dparams).
+  double StdErrorAt(double x) const;
   // A parameter or its standard error by name ("a", "c1", "B"); throws Error on an unknown name.
   double Param(std::string_view name) const;
   double StdError(std::string_view name) const;

@@ -8,6 +8,7 @@
 // soil). Units: depth in mm, speed in m/s, Fn0 in N for the 1100 mm roller, SC in kPa.
 #pragma once
 
+#include <string>
 #include <vector>
 
 namespace seedbed::calibration {
@@ -29,6 +30,9 @@ class ResponseSurface {
   // b = 0.009026, 0.007269, 0.006015; SC with a = -550.3, -517.8, -497.5 and
   // b = -0.03747, -0.03762, -0.03783.
   static ResponseSurface Paper();
+  // The per-speed Fn0(h) and SC(h) fits of a `seedbed fit` result file (fit.json, docs/fit.md);
+  // Error if the file cannot be read, is not a fit file, or lacks either family.
+  static ResponseSurface FromFitJson(const std::string& path);
 
   double Fn0_N(double depth_mm, double speed_mps) const;
   double SC_kPa(double depth_mm, double speed_mps) const;

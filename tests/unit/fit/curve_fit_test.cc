@@ -166,8 +166,13 @@ TEST(CurveFit, LinearStandardErrorsAreHonest) {
   }
   const double expected = fit_testing::StudentCoverage(2, 4);
   const double tol = 4 * std::sqrt(expected * (1 - expected) / kSeeds);
-  EXPECT_NEAR(static_cast<double>(covered_c0) / kSeeds, expected, tol);
-  EXPECT_NEAR(static_cast<double>(covered_c1) / kSeeds, expected, tol);
+  const double cov_c0 = static_cast<double>(covered_c0) / kSeeds;
+  const double cov_c1 = static_cast<double>(covered_c1) / kSeeds;
+  EXPECT_NEAR(cov_c0, expected, tol);
+  EXPECT_NEAR(cov_c1, expected, tol);
+  std::printf(
+      "coverage of +-2 se, straight line: c0 %.3f, c1 %.3f (expected %.3f +- %.3f, %d fits)\n",
+      cov_c0, cov_c1, expected, tol, kSeeds);
 }
 
 TEST(CurveFit, LinearFitMatchesTheClosedFormAndItsStandardErrors) {
