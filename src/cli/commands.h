@@ -20,4 +20,6 @@ void AddThreadsOption(CLI::App& sub, int& threads);
 // Sets the OpenMP thread count (0 = leave the default).
 void ApplyThreads(int threads);
 
+void AddFitCommand(CLI::App& app);
+
 }  // namespace seedbed::cli

@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet,-q", quiet, "Only print errors");
   app.add_flag("--verbose,-v", verbose, "Print debug messages");
   app.require_subcommand(1);
+  seedbed::cli::AddFitCommand(app);
   app.parse_complete_callback([&] {
     using seedbed::log::Level;
     seedbed::log::SetLevel(quiet ? Level::kError : verbose ? Level::kDebug : Level::kInfo);
