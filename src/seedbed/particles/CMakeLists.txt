@@ -1,6 +1,6 @@
 # Sources of seedbed::particles.
 target_sources(seedbed PRIVATE particle_store.cc)
-target_sources(seedbed PRIVATE clump_template.cc mass_properties.cc)
+target_sources(seedbed PRIVATE clump_template.cc mass_properties.cc size_distribution.cc)
 
 # The default clump templates are data (data/templates/fragment_soil.yaml) compiled into the
 # library, so the binary needs no data files at run time.
