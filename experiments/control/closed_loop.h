@@ -1,0 +1,100 @@
+// One field run: controller, electric cylinder and plant in a closed loop, sampled at the
+// controller's rate, plus the run's metrics (paper section 3.2-3.3, Table 2).
+//
+// Sample k = 1 ... N (t_k = k dt, N = ceil(track_length / (v dt))):
+//   1. the plant advances one period with the roller moving from the height at t_{k-1} to the
+//      height at t_k and returns the measured force F_k;
+//   2. the controller sees (t_k, F_k, F0(t_k)) and may command a new drive;
+//   3. the cylinder runs over [t_k, t_{k+1}] (with F_k as its load), which sets the height the
+//      plant sees in the next period.
+// After the last sample the plant is probed at `readings` equally spaced positions over the
+// measured part of the track, x_i = lead_in + (i + 1/2) L / readings, L = track - lead_in.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "experiments/control/actuator.h"
+#include "experiments/control/controller.h"
+#include "experiments/control/plant.h"
+
+namespace seedbed::experiments {
+
+// A piecewise-constant set point: F0(t) = value of the last step with time_s <= t (the first
+// step holds before its time too).
+struct SetpointStep {
+  double time_s = 0;
+  double setpoint_N = 0;
+};
+
+struct RunOptions {
+  std::string name = "run";
+  double speed_mps = 0.95;      // forward speed [m/s]
+  double track_length_m = 100;  // total travel [m]
+  double lead_in_m = 0;         // travel before the measured part of the track [m]
+  std::uint64_t seed = 1;
+  double initial_rod_mm = 285;  // rod position at t = 0 (the constant position without control)
+  std::vector<SetpointStep> setpoint;  // empty: no set point (constant-position runs)
+  int readings = 40;                   // penetrometer readings along the measured track
+  double band_N = 300;                 // |F - F0| band of the "within band" metric [N]
+  // When the roller first reached the soil: the first sample with depth_mm > 0 if the plant
+  // reports depth; otherwise the first sample from which the measured force stays above
+  // contact_force_N [N] for contact_hold_s [s].
+  double contact_force_N = 300;
+  double contact_hold_s = 0.25;
+
+  double SetpointAt(double t_s) const;
+};
+
+// One row per sample.
+struct TimeSeries {
+  std::vector<double> time_s, travel_m, force_N, setpoint_N, e_N, ec_N, e_norm, ec_norm, output,
+      weight_s, c0_s, drive_cmd_s, rod_mm, roller_height_mm, depth_mm, true_force_N,
+      compactness_kPa;
+  std::vector<std::int32_t> label, moving;
+  std::size_t Size() const { return time_s.size(); }
+};
+
+struct Metrics {
+  // Penetrometer readings (the paper's 40 points).
+  double sc_mean_kPa = kNaN, sc_std_kPa = kNaN, sc_cv_percent = kNaN;
+  // Force tracking, over the measured track after the roller first reached the soil (NaN
+  // without a set point or contact).
+  double contact_time_s = kNaN;        // when the roller first reached the soil
+  double within_band_fraction = kNaN;  // share of samples with |F - F0| <= band_N
+  // The same from the first sample (after contact) inside the band: the paper's "force held
+  // within 2200 +- 300 N" once the set point was reached (Test #1, from t2).
+  double reach_time_s = kNaN;
+  double within_band_after_reach_fraction = kNaN;
+  double iae_Ns = kNaN;  // integral of |F - F0| dt
+  double force_mean_N = kNaN, force_std_N = kNaN;
+  // Rod motion over the whole run.
+  double rod_travel_mm = 0;  // total |dz|
+  int rod_reversals = 0;     // changes of the direction of rod motion
+  int moves = 0;             // drive commands issued
+};
+
+struct RunResult {
+  RunOptions options;
+  std::string controller, plant;
+  double sample_period_s = 0;
+  TimeSeries series;
+  std::vector<double> reading_position_m, reading_sc_kPa;
+  Metrics metrics;
+  std::vector<std::pair<std::string, std::string>> plant_info;
+};
+
+// Runs the loop. The controller's sample period is the loop's; the plant gets the run seed.
+RunResult RunClosedLoop(const RunOptions& options, Controller& controller,
+                        ElectricCylinder& cylinder, Plant& plant);
+
+// Metrics of a finished series and readings (exposed for tests).
+Metrics ComputeMetrics(const RunOptions& options, const TimeSeries& series,
+                       const std::vector<double>& readings_kPa, double sample_period_s);
+
+// Sample mean and sample standard deviation (n - 1); NaN for fewer than two values.
+double Mean(const std::vector<double>& v);
+double SampleStd(const std::vector<double>& v);
+
+}  // namespace seedbed::experiments
