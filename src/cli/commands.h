@@ -20,6 +20,8 @@ void AddThreadsOption(CLI::App& sub, int& threads);
 // Sets the OpenMP thread count (0 = leave the default).
 void ApplyThreads(int threads);
 
+void AddControlCommand(CLI::App& app);
+void AddFuzzyEvalCommand(CLI::App& app);
 void AddFitCommand(CLI::App& app);
 
 }  // namespace seedbed::cli

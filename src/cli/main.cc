@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet,-q", quiet, "Only print errors");
   app.add_flag("--verbose,-v", verbose, "Print debug messages");
   app.require_subcommand(1);
+  seedbed::cli::AddControlCommand(app);
+  seedbed::cli::AddFuzzyEvalCommand(app);
   seedbed::cli::AddFitCommand(app);
   app.parse_complete_callback([&] {
     using seedbed::log::Level;
