@@ -124,6 +124,29 @@ class ContactModel {
   }
 };
 
+// Creates the model of one material pair from its context; throws seedbed::Error (naming the
+// parameter) when a parameter is missing or out of bounds.
+using ModelFactory = std::unique_ptr<ContactModel> (*)(const PairContext& context);
+
+// Where models are registered by name. The host's ModelRegistry implements it; the built-in
+// register functions and a plugin's register entry point receive it.
+class ModelRegistrar {
+ public:
+  virtual ~ModelRegistrar() = default;
+  // `summary` is one line shown by `seedbed contact --list-models`. Registering a name that is
+  // already taken throws seedbed::Error naming both origins.
+  virtual void Add(std::string_view name, std::string_view summary, ModelFactory factory) = 0;
+};
+
+// The two C entry points of a plugin shared library (contact/plugin_loader.h). The host reads the
+// version first and refuses the library unless it equals kPluginApiVersion; only then does it call
+// the register function. Define both with SEEDBED_CONTACT_PLUGIN(fn), where fn is
+// `void fn(seedbed::contact::ModelRegistrar&)`.
+inline constexpr const char* kPluginVersionSymbol = "seedbed_contact_plugin_api_version";
+inline constexpr const char* kPluginRegisterSymbol = "seedbed_contact_plugin_register";
+using PluginVersionFunction = int (*)();
+using PluginRegisterFunction = void (*)(ModelRegistrar* registrar);
+
 // Effective modulus of a pair: 1/E* = (1 - nu_a^2)/E_a + (1 - nu_b^2)/E_b (SPEC section 3).
 inline double EffectiveYoungs(const Material& a, const Material& b) {
   return 1.0 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
@@ -141,3 +164,14 @@ inline double DampingBeta(double restitution) {
 }
 
 }  // namespace seedbed::contact
+
+// Defines a plugin's entry points (at namespace scope, once per shared library).
+#define SEEDBED_CONTACT_PLUGIN(register_function)                                          \
+  extern "C" __attribute__((visibility("default"))) int                                    \
+  seedbed_contact_plugin_api_version() {                                                   \
+    return ::seedbed::contact::kPluginApiVersion;                                          \
+  }                                                                                        \
+  extern "C" __attribute__((visibility("default"))) void seedbed_contact_plugin_register( \
+      ::seedbed::contact::ModelRegistrar* registrar) {                                     \
+    register_function(*registrar);                                                         \
+  }
