@@ -24,4 +24,6 @@ void AddControlCommand(CLI::App& app);
 void AddFuzzyEvalCommand(CLI::App& app);
 void AddFitCommand(CLI::App& app);
 
+void AddContactCommand(CLI::App& app);
+
 }  // namespace seedbed::cli
