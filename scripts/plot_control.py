@@ -53,10 +53,11 @@ def fig12(runs, out):
         for r in group:
             s = r["series"]
             if as_text(r["controller"]) == "constant":
-                label = f"z = {r['rod0']:.0f} mm, v = {r['speed']:.2f} m/s"
+                label = f"{r['name']}: z = {r['rod0']:.0f} mm, v = {r['speed']:.2f} m/s"
             else:
                 f0 = s["setpoint_N"][-1]
-                label = f"F0 = {f0:.0f} N, v = {r['speed']:.2f} m/s"
+                label = (f"{r['name']} ({as_text(r['controller'])}): F0 = {f0:.0f} N, "
+                         f"v = {r['speed']:.2f} m/s")
             line, = ax.plot(s["time_s"], s["force_N"], lw=0.6, label=label)
             if as_text(r["controller"]) != "constant":
                 ax.plot(s["time_s"], s["setpoint_N"], color=line.get_color(), lw=1, ls="--")

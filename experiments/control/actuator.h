@@ -21,13 +21,14 @@ class Config;
 namespace seedbed::experiments {
 
 struct CylinderOptions {
-  double rod_speed_mmps = 5.0;      // [mm/s], > 0
-  double drive_force_N = 5000.0;    // [N], > 0
-  double rod_min_mm = 200.0;        // [mm]
-  double rod_max_mm = 360.0;        // [mm], > rod_min_mm
-  double rod_ref_mm = 285.0;        // rod position at which the linkage is referenced [mm]
-  double height_at_ref_mm = -45.0;  // roller-bottom height at rod_ref_mm [mm]
-  double height_per_rod_mm = 1.0;   // dy/dz [-], nonzero
+  double rod_speed_mmps = 5.0;    // [mm/s], > 0
+  double drive_force_N = 5000.0;  // [N], > 0
+  double rod_min_mm = 200.0;      // [mm]
+  double rod_max_mm = 360.0;      // [mm], > rod_min_mm
+  double rod_ref_mm = 285.0;      // rod position at which the linkage is referenced [mm]
+  // Roller-bottom height at rod_ref_mm [mm]; the default is the Table 2 fit (docs/control.md).
+  double height_at_ref_mm = -49.8;
+  double height_per_rod_mm = 1.0;  // dy/dz [-], nonzero
 
   // Reads the `actuator:` mapping (keys as above, the linkage under `linkage:`).
   static CylinderOptions FromConfig(const Config& node);

@@ -56,17 +56,23 @@ Metrics ComputeMetrics(const RunOptions& options, const TimeSeries& s,
   }
   if (contact < n) m.contact_time_s = s.time_s[contact];
 
+  if (contact < n) {
+    std::vector<double> forces;
+    for (std::size_t k = contact; k < n; ++k) {
+      if (s.travel_m[k] >= options.lead_in_m) forces.push_back(s.force_N[k]);
+    }
+    m.force_mean_N = Mean(forces);
+    m.force_std_N = SampleStd(forces);
+  }
   if (!options.setpoint.empty() && contact < n) {
     std::size_t count = 0, inside = 0;
     double iae = 0;
-    std::vector<double> forces;
     for (std::size_t k = contact; k < n; ++k) {
       if (s.travel_m[k] < options.lead_in_m) continue;
       const double e = s.force_N[k] - s.setpoint_N[k];
       ++count;
       if (std::abs(e) <= options.band_N) ++inside;
       iae += std::abs(e) * dt;
-      forces.push_back(s.force_N[k]);
     }
     std::size_t reach = n, count_after = 0, inside_after = 0;
     for (std::size_t k = contact; k < n; ++k) {
@@ -84,8 +90,6 @@ Metrics ComputeMetrics(const RunOptions& options, const TimeSeries& s,
     if (count > 0) {
       m.within_band_fraction = static_cast<double>(inside) / static_cast<double>(count);
       m.iae_Ns = iae;
-      m.force_mean_N = Mean(forces);
-      m.force_std_N = SampleStd(forces);
     }
   }
 

@@ -59,8 +59,8 @@ struct TimeSeries {
 struct Metrics {
   // Penetrometer readings (the paper's 40 points).
   double sc_mean_kPa = kNaN, sc_std_kPa = kNaN, sc_cv_percent = kNaN;
-  // Force tracking, over the measured track after the roller first reached the soil (NaN
-  // without a set point or contact).
+  // Force, over the measured track after the roller first reached the soil (NaN without
+  // contact; the band metrics and IAE also need a set point).
   double contact_time_s = kNaN;        // when the roller first reached the soil
   double within_band_fraction = kNaN;  // share of samples with |F - F0| <= band_N
   // The same from the first sample (after contact) inside the band: the paper's "force held

@@ -63,28 +63,14 @@ Config RowConfig(const Setup& setup, const Table2Row& row, int replicate,
 
 Table2RowResult EvaluateRow(const Setup& setup, const Table2Row& row,
                             const std::vector<std::string>& parameter_overrides) {
-  // Replicates run in parallel (OpenMP); results are combined in replicate order, so the sums and
-  // therefore the fit do not depend on the thread count.
   const int n_rep = setup.replicates;
-  std::vector<Metrics> metrics(static_cast<std::size_t>(n_rep));
-  std::vector<std::string> errors(static_cast<std::size_t>(n_rep));
-  bool constant_controller = false;
-#pragma omp parallel for schedule(static) reduction(|| : constant_controller)
+  std::vector<Metrics> metrics;
   for (int r = 0; r < n_rep; ++r) {
-    try {
-      Config c = RowConfig(setup, row, r, parameter_overrides);
-      const ExperimentResult ex = RunExperiment(c);
-      metrics[static_cast<std::size_t>(r)] = ex.result.metrics;
-      constant_controller = constant_controller || ex.result.controller == "constant";
-    } catch (const std::exception& e) {
-      errors[static_cast<std::size_t>(r)] = e.what();
+    const ExperimentResult ex = RunExperiment(RowConfig(setup, row, r, parameter_overrides));
+    if (row.force_control && ex.result.controller == "constant") {
+      Fail(setup.origin, ": table2: force-control rows need a controller other than 'constant'");
     }
-  }
-  for (const auto& e : errors) {
-    if (!e.empty()) throw Error(e);
-  }
-  if (row.force_control && constant_controller) {
-    Fail(setup.origin, ": table2: force-control rows need a controller other than 'constant'");
+    metrics.push_back(ex.result.metrics);
   }
   Table2RowResult out;
   out.row = row;
@@ -337,10 +323,12 @@ std::string Table2Markdown(const Table2Result& result) {
   out << "Each row: " << result.replicates << " seeded fields (seeds " << result.seed << " ... "
       << result.seed + static_cast<std::uint64_t>(result.replicates) - 1
       << "), 40 penetrometer readings per field. Model std = sqrt(mean variance over fields); "
-         "the range is the spread of single-field stds.\n\n";
+         "the range is the spread of single-field stds. In band: share of samples with the "
+         "measured force within the band of the set point, after contact.\n\n";
   out << "| method | v (m/s) | z (mm) | F0 (N) | role | SC mean paper | SC mean model | "
-         "SC std paper | SC std model (range) | std/mean paper (%) | std/mean model (%) |\n";
-  out << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+         "SC std paper | SC std model (range) | std/mean paper (%) | std/mean model (%) | "
+         "in band (%) |\n";
+  out << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : result.rows) {
     const auto& p = r.row;
     out << "| " << (p.force_control ? "force control" : "constant depth") << " | "
@@ -350,7 +338,8 @@ std::string Table2Markdown(const Table2Result& result) {
         << Num(p.paper_mean_kPa, 6) << " | " << Fixed(r.mean_kPa, 1) << " | "
         << Num(p.paper_std_kPa, 6) << " | " << Fixed(r.std_kPa, 1) << " ("
         << Fixed(r.std_min_kPa, 1) << "–" << Fixed(r.std_max_kPa, 1) << ") | "
-        << Num(p.paper_cv_percent, 6) << " | " << Fixed(r.cv_percent, 2) << " |\n";
+        << Num(p.paper_cv_percent, 6) << " | " << Fixed(r.cv_percent, 2) << " | "
+        << (p.force_control ? Fixed(100 * r.within_band, 1) : "–") << " |\n";
   }
   if (!result.parameters.empty()) {
     out << "\n## " << (result.fitted ? "Fitted parameters" : "Parameters (not fitted)") << "\n\n";

@@ -40,22 +40,25 @@ struct SurrogateOptions {
     double duration_s = 0;  // [s], > 0
     double force_N = 0;     // added to the measured force [N]
   };
+  // Defaults: the field of the paper's Table 2 as fitted by `seedbed control --table2
+  // experiments/configs/table2.yaml` (rounded; docs/control.md). Correlation lengths, the slope
+  // process, sensor noise, penetrometer scatter and the force lag are set, not fitted.
   double force_lag_s = 0.15;  // first-order lag of the roller force [s], >= 0
   double grid_m = 0.1;        // spacing of the sampled random profiles [m]
   // Field mapping onto the DEM surfaces.
-  double strength_factor = 1.0;
-  double depth_scale = 1.0;
-  double speed_sensitivity = 1.0;
-  double reference_speed_mps = 1.0;
-  double strength_sc_exponent = 1.0;
+  double strength_factor = 1.108;     // field soil strength relative to the DEM soil [-]
+  double depth_scale = 0.6955;        // DEM-equivalent depth per mm of field depth [-]
+  double speed_sensitivity = 3.36;    // dv_eq / dv [-]
+  double reference_speed_mps = 1.0;   // v_ref [m/s]
+  double strength_sc_exponent = 1.0;  // SC ~ s^exponent [-]
   // Disturbances.
-  double ground_std_mm = 0, ground_correlation_m = 20;
-  double slope_std_mm = 0, slope_mean_spacing_m = 40, slope_transition_m = 3;
-  double loose_std_mm = 0, loose_correlation_m = 8, loose_speed_exponent = 0;
-  double strength_std = 0, strength_correlation_m = 15, strength_speed_exponent = 0;
-  double sensor_noise_N = 0;
+  double ground_std_mm = 2.0, ground_correlation_m = 30;
+  double slope_std_mm = 3.0, slope_mean_spacing_m = 40, slope_transition_m = 3;
+  double loose_std_mm = 5.71, loose_correlation_m = 10, loose_speed_exponent = 4.50;
+  double strength_std = 0.213, strength_correlation_m = 20, strength_speed_exponent = 0;
+  double sensor_noise_N = 100;  // white noise of the force sensors at the sample rate [N]
   std::vector<Spike> spikes;
-  double penetrometer_relative_std = 0;
+  double penetrometer_relative_std = 0.05;  // point-scale scatter of one reading [-]
 
   // Reads the `plant.surrogate:` mapping (see docs/control.md for the layout and defaults).
   static SurrogateOptions FromConfig(const Config& node);

@@ -76,17 +76,19 @@ void RunControlCommand(const ControlArgs& args) {
   }
   experiments::WriteRunsH5(args.out, runs, document);
 
-  std::printf("%-22s %-9s %7s %7s %7s %9s %9s %9s %9s %8s %6s\n", "run", "control", "SC_kPa", "std",
-              "cv_%", "in_band", "IAE_Ns", "F_mean", "F_std", "travel", "moves");
+  std::printf("%-22s %-9s %7s %7s %7s %8s %8s %9s %7s %7s %8s %6s\n", "run", "control", "SC_kPa",
+              "std", "cv_%", "in_band", "reached", "IAE_Ns", "F_mean", "F_std", "travel", "moves");
   for (const auto& named : runs) {
     const auto& r = named.run.result;
     const auto& m = r.metrics;
-    std::printf("%-22s %-9s %7s %7s %7s %9s %9s %9s %9s %8s %6d\n", r.options.name.c_str(),
+    std::printf("%-22s %-9s %7s %7s %7s %8s %8s %9s %7s %7s %8s %6d\n", r.options.name.c_str(),
                 r.controller.c_str(), Cell(m.sc_mean_kPa, "%.1f").c_str(),
                 Cell(m.sc_std_kPa, "%.1f").c_str(), Cell(m.sc_cv_percent, "%.2f").c_str(),
-                Cell(m.within_band_fraction, "%.3f").c_str(), Cell(m.iae_Ns, "%.0f").c_str(),
-                Cell(m.force_mean_N, "%.0f").c_str(), Cell(m.force_std_N, "%.0f").c_str(),
-                Cell(m.rod_travel_mm, "%.1f").c_str(), m.moves);
+                Cell(m.within_band_fraction, "%.3f").c_str(),
+                Cell(m.within_band_after_reach_fraction, "%.3f").c_str(),
+                Cell(m.iae_Ns, "%.0f").c_str(), Cell(m.force_mean_N, "%.0f").c_str(),
+                Cell(m.force_std_N, "%.0f").c_str(), Cell(m.rod_travel_mm, "%.1f").c_str(),
+                m.moves);
   }
   log::Info("wrote ", args.out);
   if (!args.plot.empty()) experiments::PlotRuns(args.out, args.plot);

@@ -9,7 +9,8 @@ namespace seedbed::experiments {
 namespace {
 
 TEST(ElectricCylinder, DeeperMeansShorterRodAndLowerRoller) {
-  CylinderOptions o;  // 5 mm/s, height = -45 + (z - 285)
+  CylinderOptions o;         // 5 mm/s
+  o.height_at_ref_mm = -45;  // height = -45 + (z - 285)
   ElectricCylinder c(o, 285);
   EXPECT_DOUBLE_EQ(c.RollerHeight_mm(), -45);
   c.Command(1.0);  // deeper for 1 s
@@ -57,7 +58,7 @@ TEST(ElectricCylinder, StallsAgainstMoreThanItsDrivingForce) {
 }
 
 TEST(ElectricCylinder, InvertedLinkageAndValidation) {
-  Config cfg = Config::FromString("linkage:\n  height_per_rod_mm: -1\n");
+  Config cfg = Config::FromString("linkage:\n  height_per_rod_mm: -1\n  height_at_ref_mm: -45\n");
   CylinderOptions o = CylinderOptions::FromConfig(cfg);
   ElectricCylinder c(o, 285);
   c.Command(1.0);
