@@ -20,7 +20,9 @@ foreach(tier unit physics regression)
     add_executable(seedbed_${tier}_tests ${sources})
     target_link_libraries(seedbed_${tier}_tests PRIVATE seedbed_test_support)
     set_target_properties(seedbed_${tier}_tests PROPERTIES ENABLE_EXPORTS ON)
-    gtest_discover_tests(seedbed_${tier}_tests PROPERTIES LABELS ${tier}
+    # Tests run side by side (ctest -j): OpenMP threads sleep at barriers instead of spinning.
+    gtest_discover_tests(seedbed_${tier}_tests
+                         PROPERTIES LABELS ${tier} ENVIRONMENT "OMP_WAIT_POLICY=passive"
                          DISCOVERY_TIMEOUT 60 WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
   endif()
 endforeach()

@@ -1,7 +1,6 @@
 #include "seedbed/collision/broadphase.h"
 
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
-#include <BulletCollision/CollisionShapes/btEmptyShape.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,34 +14,24 @@ namespace seedbed::collision {
 
 namespace {
 
-// Collision groups (bits above Bullet's predefined filters).
-constexpr int kRealClump = 1 << 8;
-constexpr int kGhostClump = 1 << 9;
-constexpr int kRealGeometry = 1 << 10;
-constexpr int kGhostGeometry = 1 << 11;
-constexpr int kAllGroups = kRealClump | kGhostClump | kRealGeometry | kGhostGeometry;
-
-int MaskOf(int group) {
-  switch (group) {
-    case kRealClump:
-      return kAllGroups;
-    case kGhostClump:
-      return kRealClump | kRealGeometry;
-    case kRealGeometry:
-      return kRealClump | kGhostClump;
-    default:
-      return kRealClump;
-  }
-}
+// Collision groups (bits above Bullet's predefined filters): a ghost meets only real clumps.
+constexpr int kReal = 1 << 8;
+constexpr int kGhost = 1 << 9;
+int MaskOf(int group) { return group == kReal ? (kReal | kGhost) : kReal; }
 
 struct Body {
   std::unique_ptr<btCollisionObject> object;
   std::unique_ptr<btCollisionObject> ghost;
   std::unique_ptr<btCollisionShape> shape;
   std::vector<std::unique_ptr<btSphereShape>> children;
-  Aabb placed;         // box in broadphase coordinates
-  int image = 0;       // periods subtracted to place it
-  bool spans = false;  // spans the whole period (no wrap, no ghost)
+  Aabb placed;    // box in broadphase coordinates
+  int image = 0;  // periods subtracted to place it
+};
+
+// Removes every pair from a pair cache at once (removing objects one by one makes Bullet scan
+// all pairs for each of them).
+struct RemoveAll : btOverlapCallback {
+  bool processOverlap(btBroadphasePair&) override { return true; }
 };
 
 }  // namespace
@@ -54,23 +43,31 @@ struct Broadphase::Impl {
   std::unique_ptr<btBroadphaseInterface> broadphase;
   std::unique_ptr<btCollisionWorld> world;
   int capacity = 0;
-  btEmptyShape empty_shape;
   std::vector<Body> clumps;
-  std::vector<Body> geometries;
   int num_ghosts = 0;
 
   explicit Impl(const Options& o) : options(o) { Create(1024); }
 
-  // (Re)creates Bullet's broadphase. Sweep-and-prune preallocates `capacity` handles; when the
-  // bodies and ghosts outgrow it, every object moves to a new, larger one.
-  void Create(int needed) {
+  ~Impl() { Clear(); }
+
+  // Takes every object out of Bullet's world (pairs first, in one sweep).
+  std::vector<btCollisionObject*> Clear() {
     std::vector<btCollisionObject*> objects;
-    if (world) {
-      for (int i = 0; i < world->getNumCollisionObjects(); ++i) {
-        objects.push_back(world->getCollisionObjectArray()[i]);
-      }
-      for (auto* object : objects) world->removeCollisionObject(object);
+    if (!world) return objects;
+    RemoveAll remove_all;
+    broadphase->getOverlappingPairCache()->processAllOverlappingPairs(&remove_all, &dispatcher);
+    for (int i = world->getNumCollisionObjects() - 1; i >= 0; --i) {
+      objects.push_back(world->getCollisionObjectArray()[i]);
+      world->removeCollisionObject(objects.back());
     }
+    std::reverse(objects.begin(), objects.end());
+    return objects;
+  }
+
+  // (Re)creates Bullet's broadphase. Sweep-and-prune preallocates `capacity` handles; when the
+  // clumps and ghosts outgrow it, every object moves to a new, larger one.
+  void Create(int needed) {
+    std::vector<btCollisionObject*> objects = Clear();
     world.reset();
     if (options.algorithm == BroadphaseAlgorithm::kDynamicTree) {
       broadphase = std::make_unique<btDbvtBroadphase>();
@@ -90,10 +87,6 @@ struct Broadphase::Impl {
     }
   }
 
-  void Reserve(int bodies) {
-    if (bodies > capacity) Create(bodies);
-  }
-
   void Place(btCollisionObject* object, const Aabb& box) {
     btBroadphaseProxy* proxy = object->getBroadphaseHandle();
     if (options.algorithm == BroadphaseAlgorithm::kDynamicTree) {
@@ -106,54 +99,48 @@ struct Broadphase::Impl {
     }
   }
 
-  std::unique_ptr<btCollisionObject> NewObject(btCollisionShape* shape, int index, bool ghost,
-                                               int group) {
+  std::unique_ptr<btCollisionObject> NewObject(btCollisionShape* shape, int index, int group,
+                                               const btTransform& pose) {
     auto object = std::make_unique<btCollisionObject>();
     object->setCollisionShape(shape);
+    // Placed before insertion: sweep-and-prune inserts by sorting, so an object inserted at the
+    // origin and moved later would first overlap everything else inserted there.
+    object->setWorldTransform(pose);
     object->setUserIndex(index);
-    object->setUserIndex2(ghost ? 1 : 0);
     object->setUserIndex3(group);
     world->addCollisionObject(object.get(), group, MaskOf(group));
     return object;
   }
 
-  void Update(std::vector<Body>& bodies, std::span<const Aabb> boxes, bool geometry,
-              double ghost_margin) {
+  void Update(int i, const Aabb& target, double ghost_margin) {
     const PeriodicAxis& per = options.periodic;
-    const int ghost_group = geometry ? kGhostGeometry : kGhostClump;
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      Body& body = bodies[i];
-      Aabb box = boxes[i];
-      body.image = 0;
-      body.spans = false;
-      bool need_ghost = false;
-      Vec3 period = Vec3::Zero();
-      if (per.Enabled()) {
-        const int ax = per.axis;
-        const double length = per.Length();
-        period[ax] = length;
-        if (box.lo[ax] <= per.lo - ghost_margin && box.hi[ax] >= per.hi + ghost_margin) {
-          body.spans = true;
-        } else {
-          const double centre = 0.5 * (box.lo[ax] + box.hi[ax]);
-          body.image = static_cast<int>(std::floor((centre - per.lo) / length));
-          box = box.Shifted(-body.image * period);
-          need_ghost = box.hi[ax] > per.hi - ghost_margin;
-        }
-      }
-      body.placed = box;
-      Place(body.object.get(), box);
-      if (need_ghost) {
-        if (!body.ghost) {
-          body.ghost = NewObject(body.shape ? body.shape.get() : &empty_shape, static_cast<int>(i),
-                                 true, ghost_group);
-        }
-        Place(body.ghost.get(), box.Shifted(-period));
+    Body& body = clumps[i];
+    Aabb box = target;
+    body.image = 0;
+    bool need_ghost = false;
+    Vec3 period = Vec3::Zero();
+    if (per.Enabled()) {
+      const int ax = per.axis;
+      period[ax] = per.Length();
+      const double centre = 0.5 * (box.lo[ax] + box.hi[ax]);
+      body.image = static_cast<int>(std::floor((centre - per.lo) / per.Length()));
+      box = box.Shifted(-body.image * period);
+      need_ghost = box.hi[ax] > per.hi - ghost_margin;
+    }
+    body.placed = box;
+    Place(body.object.get(), box);
+    if (need_ghost) {
+      if (!body.ghost) {
+        btTransform pose = body.object->getWorldTransform();
+        pose.setOrigin(ToBt(0.5 * (box.lo + box.hi) - period));
+        body.ghost = NewObject(body.shape.get(), i, kGhost, pose);
         ++num_ghosts;
-      } else if (body.ghost) {
-        world->removeCollisionObject(body.ghost.get());
-        body.ghost.reset();
       }
+      Place(body.ghost.get(), box.Shifted(-period));
+    } else if (body.ghost) {
+      world->removeCollisionObject(body.ghost.get());
+      body.ghost.reset();
+      --num_ghosts;
     }
   }
 };
@@ -163,25 +150,18 @@ Broadphase::Broadphase(const Options& options) : impl_(std::make_unique<Impl>(op
   if (p.Enabled() && !(p.hi > p.lo)) Fail("periodic axis: upper bound must exceed the lower bound");
 }
 
-Broadphase::~Broadphase() {
-  for (auto* list : {&impl_->clumps, &impl_->geometries}) {
-    for (auto& body : *list) {
-      if (body.ghost) impl_->world->removeCollisionObject(body.ghost.get());
-      impl_->world->removeCollisionObject(body.object.get());
-    }
-  }
-}
+Broadphase::~Broadphase() = default;
 
 const Broadphase::Options& Broadphase::options() const { return impl_->options; }
 int Broadphase::NumGhosts() const { return impl_->num_ghosts; }
 
-void Broadphase::SyncBodies(const particles::ParticleStore& store, int num_geometries) {
+void Broadphase::SyncBodies(const particles::ParticleStore& store) {
   Impl& m = *impl_;
   const int n = static_cast<int>(store.NumClumps());
   if (static_cast<int>(m.clumps.size()) > n) {
     throw InternalError("Broadphase::SyncBodies: clumps were removed without RemoveClumps");
   }
-  m.Reserve(2 * (n + num_geometries) + 64);
+  if (2 * n + 64 > m.capacity) m.Create(2 * n + 64);
   for (int i = static_cast<int>(m.clumps.size()); i < n; ++i) {
     Body body;
     const int s0 = store.first_sphere[i], s1 = store.first_sphere[i + 1];
@@ -196,17 +176,12 @@ void Broadphase::SyncBodies(const particles::ParticleStore& store, int num_geome
         local.setOrigin(ToBt(store.sphere_offset[s]));
         compound->addChildShape(local, body.children.back().get());
       }
+      compound->setMargin(0);  // boxes are the exact union of the child spheres
       body.shape = std::move(compound);
     }
-    body.object = m.NewObject(body.shape.get(), i, false, kRealClump);
-    body.object->setWorldTransform(ToBt(store.position[i], store.orientation[i]));
-    m.clumps.push_back(std::move(body));
-  }
-  while (static_cast<int>(m.geometries.size()) < num_geometries) {
-    Body body;
     body.object =
-        m.NewObject(&m.empty_shape, static_cast<int>(m.geometries.size()), false, kRealGeometry);
-    m.geometries.push_back(std::move(body));
+        m.NewObject(body.shape.get(), i, kReal, ToBt(store.position[i], store.orientation[i]));
+    m.clumps.push_back(std::move(body));
   }
 }
 
@@ -218,7 +193,7 @@ void Broadphase::RemoveClumps(std::span<const int> map) {
   for (std::size_t i = 0; i < map.size(); ++i) {
     Body& body = m.clumps[i];
     if (map[i] < 0) {
-      if (body.ghost) m.world->removeCollisionObject(body.ghost.get());
+      if (body.ghost) m.world->removeCollisionObject(body.ghost.get()), --m.num_ghosts;
       m.world->removeCollisionObject(body.object.get());
       continue;
     }
@@ -229,18 +204,15 @@ void Broadphase::RemoveClumps(std::span<const int> map) {
   m.clumps = std::move(kept);
 }
 
-void Broadphase::FindPairs(std::span<const Aabb> clump_boxes, std::span<const Aabb> geometry_boxes,
+void Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const int> changed,
                            double ghost_margin, std::vector<BodyPair>& out) {
   Impl& m = *impl_;
-  if (clump_boxes.size() != m.clumps.size() || geometry_boxes.size() != m.geometries.size()) {
-    throw InternalError("Broadphase::FindPairs: body counts differ from SyncBodies");
+  if (boxes.size() != m.clumps.size()) {
+    throw InternalError("Broadphase::FindPairs: clump count differs from SyncBodies");
   }
-  m.num_ghosts = 0;
-  m.Update(m.clumps, clump_boxes, false, ghost_margin);
-  m.Update(m.geometries, geometry_boxes, true, ghost_margin);
+  for (int i : changed) m.Update(i, boxes[i], ghost_margin);
   m.broadphase->calculateOverlappingPairs(&m.dispatcher);
 
-  const int n_clumps = static_cast<int>(m.clumps.size());
   const int axis = m.options.periodic.axis;
   const double length = m.options.periodic.Length();
   out.clear();
@@ -250,10 +222,9 @@ void Broadphase::FindPairs(std::span<const Aabb> clump_boxes, std::span<const Aa
     const auto* oa = static_cast<const btCollisionObject*>(pairs[k].m_pProxy0->m_clientObject);
     const auto* ob = static_cast<const btCollisionObject*>(pairs[k].m_pProxy1->m_clientObject);
     auto describe = [&](const btCollisionObject* o, int& body, int& image, Aabb& box) {
-      const bool geometry = (o->getUserIndex3() & (kRealGeometry | kGhostGeometry)) != 0;
-      const Body& b = geometry ? m.geometries[o->getUserIndex()] : m.clumps[o->getUserIndex()];
-      const bool ghost = o->getUserIndex2() != 0;
-      body = o->getUserIndex() + (geometry ? n_clumps : 0);
+      const Body& b = m.clumps[o->getUserIndex()];
+      const bool ghost = o->getUserIndex3() == kGhost;
+      body = o->getUserIndex();
       image = b.image + (ghost ? 1 : 0);
       box = b.placed;
       if (ghost) box.lo[axis] -= length, box.hi[axis] -= length;
@@ -263,8 +234,7 @@ void Broadphase::FindPairs(std::span<const Aabb> clump_boxes, std::span<const Aa
     describe(oa, p.a, p.image_a, box_a);
     describe(ob, p.b, p.image_b, box_b);
     // The dynamic tree removes pairs that stopped overlapping only gradually: check exactly.
-    if (!box_a.Overlaps(box_b)) continue;
-    if (p.a == p.b) continue;  // a body and its own ghost
+    if (p.a == p.b || !box_a.Overlaps(box_b)) continue;
     if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
     out.push_back(p);
   }

@@ -1,15 +1,19 @@
-// The broadphase: Bullet finds the pairs of bodies whose (skin-enlarged) boxes overlap.
+// The broadphase: Bullet finds the pairs of clumps whose proxy boxes overlap.
 //
 // Every clump is a Bullet collision object with a compound shape of its spheres (a plain sphere
-// shape for single-sphere clumps); every geometry is a collision object too. Bullet's broadphase
-// (dynamic AABB tree or 32-bit sweep-and-prune, chosen in the options) maintains the overlapping
-// pairs; Bullet's narrowphase, manifolds and impulse solver never run.
+// shape for single-sphere clumps). Bullet's broadphase (dynamic AABB tree or 32-bit
+// sweep-and-prune, chosen in the options) keeps the overlapping pairs of their proxy boxes;
+// Bullet's narrowphase, manifolds and impulse solver never run. Geometry is not in Bullet: the
+// neighbour list tests the few geometries against the clump boxes directly.
 //
-// Periodic boundary: along one axis of period L, bodies are placed by their wrapped position and
-// every body whose box reaches within `ghost_margin` of the upper boundary gets a ghost copy one
-// period below. A pair between a ghost and a body is a pair across the seam; ghost-ghost and
-// geometry-geometry pairs are filtered out by Bullet's collision groups. Each pair carries the
-// periodic image offset of both bodies, so callers work with unwrapped positions throughout.
+// Proxy boxes are updated only for the clumps whose box changed (the neighbour list gives them
+// slack, so in a quiet packing almost none change between rebuilds).
+//
+// Periodic boundary: along one axis of period L, clumps are placed by their wrapped position and
+// every clump whose box reaches within `ghost_margin` of the upper boundary gets a ghost copy one
+// period below. A pair between a ghost and a clump is a pair across the seam; ghost-ghost pairs
+// are filtered out by Bullet's collision groups. Each pair carries the periodic image of both
+// clumps, so callers work with unwrapped positions throughout.
 #pragma once
 
 #include <cstdint>
@@ -36,9 +40,9 @@ struct PeriodicAxis {
   bool Enabled() const { return axis >= 0; }
 };
 
-// A pair of overlapping bodies. Body indices: clumps 0..n_clumps-1, then geometries. The image
-// of a body is the number of periods subtracted from its unwrapped position to place it in the
-// broadphase (a ghost adds one more).
+// A pair of clumps (a < b) with overlapping proxy boxes. The image of a clump is the number of
+// periods subtracted from its unwrapped position to place it in the broadphase (a ghost adds one
+// more), so b - image_b * L lies next to a - image_a * L.
 struct BodyPair {
   std::int32_t a;
   std::int32_t b;
@@ -60,15 +64,16 @@ class Broadphase {
   Broadphase& operator=(const Broadphase&) = delete;
 
   // Makes the Bullet objects match the store (creates objects for new clumps; the shapes follow
-  // the clump's spheres) and `num_geometries` geometry objects. Call after clumps were added.
-  void SyncBodies(const particles::ParticleStore& store, int num_geometries);
+  // the clump's spheres). Call after clumps were added.
+  void SyncBodies(const particles::ParticleStore& store);
   // After ParticleStore::RemoveIf: drops the removed clumps' objects (map[old] = new or -1).
   void RemoveClumps(std::span<const int> map);
 
-  // Moves every body to its box (clumps first, then geometries, in unwrapped coordinates; boxes
-  // are wrapped here) and collects the overlapping pairs, sorted and unique.
-  void FindPairs(std::span<const Aabb> clump_boxes, std::span<const Aabb> geometry_boxes,
-                 double ghost_margin, std::vector<BodyPair>& out);
+  // Moves the clumps listed in `changed` to their boxes (unwrapped coordinates, `boxes` indexed
+  // by clump; wrapping happens here) and collects all overlapping pairs, sorted by (a, b).
+  // `ghost_margin` must not change unless every clump is listed.
+  void FindPairs(std::span<const Aabb> boxes, std::span<const int> changed, double ghost_margin,
+                 std::vector<BodyPair>& out);
 
   // Number of ghost objects after the last FindPairs.
   int NumGhosts() const;

@@ -12,9 +12,14 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+bool Contains(const Aabb& outer, const Aabb& inner) {
+  return (outer.lo.array() <= inner.lo.array()).all() &&
+         (inner.hi.array() <= outer.hi.array()).all();
+}
+
 // World box of a geometry: its local bounds rotated (interval arithmetic, exact for the
-// axis-aligned orientations used for walls, rollers and probes) and clipped to `clip`.
-Aabb GeometryBox(const geometry::Geometry& g, const Aabb& clip) {
+// axis-aligned orientations used for walls, rollers and probes); infinite where the shape is.
+Aabb GeometryBox(const geometry::Geometry& g) {
   Vec3 llo, lhi;
   g.shape.LocalBounds(llo, lhi);
   Aabb box{g.position, g.position};
@@ -26,11 +31,6 @@ Aabb GeometryBox(const geometry::Geometry& g, const Aabb& clip) {
       box.lo[i] += std::min(a, b);
       box.hi[i] += std::max(a, b);
     }
-  }
-  for (int i = 0; i < 3; ++i) {
-    box.lo[i] = std::max(box.lo[i], clip.lo[i]);
-    box.hi[i] = std::min(box.hi[i], clip.hi[i]);
-    if (box.lo[i] > box.hi[i]) box.lo[i] = box.hi[i] = clip.lo[i] - 1;  // outside: no pairs
   }
   return box;
 }
@@ -59,7 +59,21 @@ void SortByKey(std::vector<Keyed<Pair>>& items, std::vector<Pair>& pairs,
   }
 }
 
+[[noreturn]] void MissingLaw(const std::vector<std::string>& names, int m1, int m2) {
+  Fail("no contact law for materials '", names.at(m1), "' and '", names.at(m2),
+       "' (add a contact.pairs entry with materials: [", names.at(m1), ", ", names.at(m2), "])");
+}
+
 }  // namespace
+
+void NeighborList::RemoveClumps(std::span<const int> map) {
+  std::vector<Aabb> kept;
+  for (std::size_t i = 0; i < map.size() && i < proxy_boxes_.size(); ++i) {
+    if (map[i] >= 0) kept.push_back(proxy_boxes_[i]);
+  }
+  proxy_boxes_ = std::move(kept);
+  sphere_reference_.clear();  // forces a full build
+}
 
 void NeighborList::Build(const particles::ParticleStore& store,
                          std::span<const geometry::Geometry> geometries, Broadphase& broadphase,
@@ -72,7 +86,7 @@ void NeighborList::Build(const particles::ParticleStore& store,
   period_ = Vec3::Zero();
   if (per.Enabled()) period_[per.axis] = per.Length();
 
-  // Boxes: union of the child spheres, enlarged by half the skin.
+  // Required boxes: union of the child spheres, enlarged by half the skin.
   clump_boxes_.resize(n_clumps);
 #pragma omp parallel for schedule(static) if (n_clumps > 2000)
   for (int i = 0; i < n_clumps; ++i) {
@@ -84,88 +98,120 @@ void NeighborList::Build(const particles::ParticleStore& store,
     }
     clump_boxes_[i] = box;
   }
-  double ghost_margin = 0;
-  if (per.Enabled()) {
-    for (const auto& b : clump_boxes_) {
-      ghost_margin = std::max(ghost_margin, 0.5 * (b.hi[per.axis] - b.lo[per.axis]));
+  // Proxies move only when the required box leaves them; the ghost margin only grows.
+  const std::size_t old = proxy_boxes_.size();
+  proxy_boxes_.resize(n_clumps);
+  const Vec3 slack = Vec3::Constant(options_.proxy_slack);
+  std::vector<int> changed;
+  double margin = ghost_margin_;
+  for (int i = 0; i < n_clumps; ++i) {
+    if (static_cast<std::size_t>(i) >= old || !Contains(proxy_boxes_[i], clump_boxes_[i])) {
+      proxy_boxes_[i] = {clump_boxes_[i].lo - slack, clump_boxes_[i].hi + slack};
+      changed.push_back(i);
+    }
+    if (per.Enabled()) {
+      margin =
+          std::max(margin, 0.5 * (proxy_boxes_[i].hi[per.axis] - proxy_boxes_[i].lo[per.axis]));
     }
   }
-  const Aabb& world = broadphase.options().world;
-  const Vec3 pad = (world.hi - world.lo) * 0.25 + Vec3::Constant(ghost_margin + skin + 0.01);
-  const Aabb clip{world.lo - pad, world.hi + pad};
-  geometry_boxes_.resize(geometries.size());
-  for (std::size_t g = 0; g < geometries.size(); ++g) {
-    Aabb box = GeometryBox(geometries[g], clip);
-    box.lo -= Vec3::Constant(half);
-    box.hi += Vec3::Constant(half);
-    geometry_boxes_[g] = box;
-    if (per.Enabled() &&
-        !(box.lo[per.axis] <= per.lo - ghost_margin && box.hi[per.axis] >= per.hi + ghost_margin)) {
-      ghost_margin = std::max(ghost_margin, 0.5 * (box.hi[per.axis] - box.lo[per.axis]));
-    }
+  if (margin > ghost_margin_) {
+    ghost_margin_ = margin;
+    changed.resize(n_clumps);
+    for (int i = 0; i < n_clumps; ++i) changed[i] = i;
   }
-  if (per.Enabled() && per.Length() <= 4 * ghost_margin) {
-    Fail("periodic length ", per.Length(), " m along axis ", per.axis,
-         " is too short: it must exceed four times the largest body half-extent plus skin (",
-         4 * ghost_margin, " m)");
+  if (per.Enabled() && per.Length() <= 4 * ghost_margin_) {
+    Fail("periodic length ", per.Length(), " m along axis ", "xyz"[per.axis],
+         " is too short for these clumps: it must exceed ", 4 * ghost_margin_,
+         " m (four times the largest clump half-extent with skin)");
   }
-  broadphase.FindPairs(clump_boxes_, geometry_boxes_, ghost_margin, body_pairs_);
+  num_proxy_updates_ += static_cast<std::int64_t>(changed.size());
+  broadphase.FindPairs(proxy_boxes_, changed, ghost_margin_, body_pairs_);
 
-  // Expand body pairs into sphere pairs within the skin.
+  // Expand clump pairs into sphere pairs within the skin.
   std::vector<Keyed<SpherePair>> spheres;
-  std::vector<Keyed<GeometryPair>> geoms;
-  spheres.reserve(body_pairs_.size() + body_pairs_.size() / 4);
-  auto missing_law = [&](int m1, int m2) {
-    Fail("no contact law for materials '", material_names.at(m1), "' and '", material_names.at(m2),
-         "' (add a contact.pairs entry with materials: [", material_names.at(m1), ", ",
-         material_names.at(m2), "])");
-  };
+  spheres.reserve(body_pairs_.size());
   for (const BodyPair& bp : body_pairs_) {
-    if (bp.b < n_clumps) {
-      int A = bp.a, B = bp.b;
-      int image = bp.image_a - bp.image_b;
-      if (store.id[A] > store.id[B]) std::swap(A, B), image = -image;
-      const int cls = classes.Of(store.material[A], store.material[B]);
-      if (cls < 0) missing_law(store.material[A], store.material[B]);
-      const Vec3 shift = image * period_;
-      for (int p = store.first_sphere[A]; p < store.first_sphere[A + 1]; ++p) {
-        const auto& sp = store.sphere_world[p];
-        for (int q = store.first_sphere[B]; q < store.first_sphere[B + 1]; ++q) {
-          const auto& sq = store.sphere_world[q];
-          const double reach = sp.radius + sq.radius + skin;
-          if ((sq.centre + shift - sp.centre).squaredNorm() >= reach * reach) continue;
-          PairKey key{static_cast<std::uint32_t>(cls),
-                      SphereKey(store.id[A], store.sphere_local[p]),
-                      SphereKey(store.id[B], store.sphere_local[q])};
-          spheres.push_back({key, {p, q, A, B, image}});
-        }
-      }
-    } else {
-      const int C = bp.a, G = bp.b - n_clumps;
-      const geometry::Geometry& geo = geometries[G];
-      const int image = bp.image_b - bp.image_a;
-      const int cls = classes.Of(store.material[C], geo.material);
-      if (cls < 0) missing_law(store.material[C], geo.material);
-      const Vec3 shift = image * period_;
-      for (int p = store.first_sphere[C]; p < store.first_sphere[C + 1]; ++p) {
-        const auto& sp = store.sphere_world[p];
-        if (geo.DistanceWorld(sp.centre + shift).distance - sp.radius >= skin) continue;
-        PairKey key{static_cast<std::uint32_t>(cls), SphereKey(store.id[C], store.sphere_local[p]),
-                    GeometryKey(static_cast<std::uint32_t>(G))};
-        geoms.push_back({key, {p, C, G, image}});
+    int A = bp.a, B = bp.b;
+    int image = bp.image_a - bp.image_b;
+    if (store.id[A] > store.id[B]) std::swap(A, B), image = -image;
+    const Vec3 shift = image * period_;
+    if (!clump_boxes_[A].Overlaps(clump_boxes_[B].Shifted(shift))) continue;
+    const int cls = classes.Of(store.material[A], store.material[B]);
+    if (cls < 0) MissingLaw(material_names, store.material[A], store.material[B]);
+    for (int p = store.first_sphere[A]; p < store.first_sphere[A + 1]; ++p) {
+      const auto& sp = store.sphere_world[p];
+      for (int q = store.first_sphere[B]; q < store.first_sphere[B + 1]; ++q) {
+        const auto& sq = store.sphere_world[q];
+        const double reach = sp.radius + sq.radius + skin;
+        if ((sq.centre + shift - sp.centre).squaredNorm() >= reach * reach) continue;
+        PairKey key{static_cast<std::uint32_t>(cls), SphereKey(store.id[A], store.sphere_local[p]),
+                    SphereKey(store.id[B], store.sphere_local[q])};
+        spheres.push_back({key, {p, q, A, B, image}});
       }
     }
   }
   SortByKey(spheres, sphere_pairs_, sphere_keys_, sphere_ranges_);
-  SortByKey(geoms, geometry_pairs_, geometry_keys_, geometry_ranges_);
 
-  // Incidence, in pair order.
-  incidence_.offsets.assign(n_clumps + 1, 0);
+  sphere_reference_.resize(store.NumSpheres());
+  for (std::size_t s = 0; s < store.NumSpheres(); ++s)
+    sphere_reference_[s] = store.sphere_world[s].centre;
+  ++num_builds_;
+  BuildGeometry(store, geometries, classes, material_names);
+}
+
+void NeighborList::BuildGeometry(const particles::ParticleStore& store,
+                                 std::span<const geometry::Geometry> geometries,
+                                 const PairClassTable& classes,
+                                 const std::vector<std::string>& material_names) {
+  const double skin = options_.skin;
+  const int n_clumps = static_cast<int>(store.NumClumps());
+  const int axis = period_.x() > 0 ? 0 : period_.y() > 0 ? 1 : period_.z() > 0 ? 2 : -1;
+  std::vector<Keyed<GeometryPair>> geoms;
+  for (std::size_t g = 0; g < geometries.size(); ++g) {
+    const geometry::Geometry& geo = geometries[g];
+    Aabb gbox = GeometryBox(geo);
+    gbox.lo -= Vec3::Constant(0.5 * skin);
+    gbox.hi += Vec3::Constant(0.5 * skin);
+    // A geometry that spans the periodic axis meets every clump in its own image.
+    const bool spans = axis < 0 || (std::isinf(gbox.lo[axis]) && std::isinf(gbox.hi[axis]));
+    const double gcentre = spans ? 0 : 0.5 * (gbox.lo[axis] + gbox.hi[axis]);
+    for (int c = 0; c < n_clumps; ++c) {
+      int image = 0;
+      if (!spans) {
+        const double ccentre = 0.5 * (clump_boxes_[c].lo[axis] + clump_boxes_[c].hi[axis]);
+        image = static_cast<int>(std::lround((gcentre - ccentre) / period_[axis]));
+      }
+      const Vec3 shift = image * period_;
+      if (!gbox.Overlaps(clump_boxes_[c].Shifted(shift))) continue;
+      const int cls = classes.Of(store.material[c], geo.material);
+      if (cls < 0) MissingLaw(material_names, store.material[c], geo.material);
+      for (int p = store.first_sphere[c]; p < store.first_sphere[c + 1]; ++p) {
+        if (geo.DistanceWorld(sphere_reference_[p] + shift).distance - store.sphere_radius[p] >=
+            skin) {
+          continue;
+        }
+        PairKey key{static_cast<std::uint32_t>(cls), SphereKey(store.id[c], store.sphere_local[p]),
+                    GeometryKey(static_cast<std::uint32_t>(g))};
+        geoms.push_back({key, {p, c, static_cast<std::int32_t>(g), image}});
+      }
+    }
+  }
+  SortByKey(geoms, geometry_pairs_, geometry_keys_, geometry_ranges_);
+  geometry_reference_.resize(geometries.size());
+  for (std::size_t g = 0; g < geometries.size(); ++g)
+    geometry_reference_[g] = geometries[g].position;
+  BuildIncidence(store.NumClumps());
+  ++num_geometry_builds_;
+}
+
+void NeighborList::BuildIncidence(std::size_t num_clumps) {
+  const int n = static_cast<int>(num_clumps);
+  incidence_.offsets.assign(n + 1, 0);
   for (const auto& p : sphere_pairs_)
     ++incidence_.offsets[p.clump_a + 1], ++incidence_.offsets[p.clump_b + 1];
   for (const auto& p : geometry_pairs_) ++incidence_.offsets[p.clump + 1];
-  for (int i = 0; i < n_clumps; ++i) incidence_.offsets[i + 1] += incidence_.offsets[i];
-  incidence_.entries.resize(incidence_.offsets[n_clumps]);
+  for (int i = 0; i < n; ++i) incidence_.offsets[i + 1] += incidence_.offsets[i];
+  incidence_.entries.resize(incidence_.offsets[n]);
   std::vector<std::int32_t> fill(incidence_.offsets.begin(), incidence_.offsets.end() - 1);
   for (std::size_t k = 0; k < sphere_pairs_.size(); ++k) {
     const auto& p = sphere_pairs_[k];
@@ -175,33 +221,28 @@ void NeighborList::Build(const particles::ParticleStore& store,
   for (std::size_t k = 0; k < geometry_pairs_.size(); ++k) {
     incidence_.entries[fill[geometry_pairs_[k].clump]++] = static_cast<std::uint32_t>(4 * k + 2);
   }
-
-  sphere_reference_.resize(store.NumSpheres());
-  for (std::size_t s = 0; s < store.NumSpheres(); ++s)
-    sphere_reference_[s] = store.sphere_world[s].centre;
-  geometry_reference_.resize(geometries.size());
-  for (std::size_t g = 0; g < geometries.size(); ++g)
-    geometry_reference_[g] = geometries[g].position;
-  ++num_builds_;
 }
 
-bool NeighborList::NeedsRebuild(const particles::ParticleStore& store,
-                                std::span<const geometry::Geometry> geometries) const {
+NeighborList::Rebuild NeighborList::NeedsRebuild(
+    const particles::ParticleStore& store, std::span<const geometry::Geometry> geometries) const {
   if (sphere_reference_.size() != store.NumSpheres() ||
       geometry_reference_.size() != geometries.size()) {
-    return true;
+    return Rebuild::kFull;
   }
   const double limit2 = 0.25 * options_.skin * options_.skin;
-  for (std::size_t g = 0; g < geometries.size(); ++g) {
-    if ((geometries[g].position - geometry_reference_[g]).squaredNorm() > limit2) return true;
-  }
   const int n = static_cast<int>(store.NumSpheres());
   int moved = 0;
 #pragma omp parallel for schedule(static) reduction(| : moved) if (n > 4000)
   for (int s = 0; s < n; ++s) {
     moved |= (store.sphere_world[s].centre - sphere_reference_[s]).squaredNorm() > limit2;
   }
-  return moved != 0;
+  if (moved) return Rebuild::kFull;
+  for (std::size_t g = 0; g < geometries.size(); ++g) {
+    if ((geometries[g].position - geometry_reference_[g]).squaredNorm() > limit2) {
+      return Rebuild::kGeometry;
+    }
+  }
+  return Rebuild::kNone;
 }
 
 }  // namespace seedbed::collision

@@ -1,12 +1,19 @@
 // The neighbour list: every sphere pair and sphere-geometry pair that can touch before the next
 // rebuild (LAMMPS/LIGGGHTS-style skin).
 //
-// Build() asks the broadphase for overlapping clump boxes (each box enlarged by half the skin),
-// expands each clump pair into the pairs of their child spheres whose surfaces are closer than
-// the skin, and sorts all pairs by PairKey. Between rebuilds the lists are reused and only exact
-// overlaps are recomputed; NeedsRebuild() says when some sphere, or some geometry, has moved more
-// than half the skin since the last build, which is exactly when a pair outside the list could
-// have come into contact.
+// Build() gives the broadphase the clumps' proxy boxes (the union of the child spheres enlarged
+// by half the skin, plus `proxy_slack`; a proxy is moved only when the clump's box leaves it),
+// expands each overlapping clump pair into the pairs of their child spheres whose surfaces are
+// closer than the skin, and then builds the sphere-geometry pairs by testing every geometry
+// against the clump boxes directly. All pairs are sorted by PairKey. Between rebuilds the lists
+// are reused and only exact overlaps are recomputed.
+//
+// NeedsRebuild() says kFull when some sphere has moved more than half the skin since the last
+// full build, and kGeometry when only some geometry has moved more than half the skin since the
+// last geometry build (a moving roller then costs a scan of the clump boxes, not a broadphase
+// update): exactly when a pair outside the lists could have come into contact. Candidate
+// distances are measured from the sphere positions of the last full build, which every sphere
+// stays within half a skin of until the next one.
 //
 // Positions are never wrapped: a pair stores the periodic image of b relative to a, and the
 // separation is d = x_b - x_a + image * period (sphere-geometry: x_sphere + image * period is
@@ -64,17 +71,27 @@ struct Incidence {
 class NeighborList {
  public:
   struct Options {
-    double skin = 0.0015;  // [m]
+    double skin = 0.0015;         // [m]
+    double proxy_slack = 0.0015;  // extra margin of the broadphase proxies [m]
   };
   explicit NeighborList(const Options& options) : options_(options) {}
+
+  enum class Rebuild { kNone, kGeometry, kFull };
 
   // Rebuilds everything from the current state. Throws seedbed::Error if two materials that
   // meet have no contact law (naming both).
   void Build(const particles::ParticleStore& store, std::span<const geometry::Geometry> geometries,
              Broadphase& broadphase, const PairClassTable& classes,
              const std::vector<std::string>& material_names);
-  bool NeedsRebuild(const particles::ParticleStore& store,
-                    std::span<const geometry::Geometry> geometries) const;
+  // Rebuilds the sphere-geometry pairs only (after a geometry moved); the clumps must be the
+  // same as at the last Build().
+  void BuildGeometry(const particles::ParticleStore& store,
+                     std::span<const geometry::Geometry> geometries, const PairClassTable& classes,
+                     const std::vector<std::string>& material_names);
+  Rebuild NeedsRebuild(const particles::ParticleStore& store,
+                       std::span<const geometry::Geometry> geometries) const;
+  // After ParticleStore::RemoveIf (map[old] = new index or -1); a Build() must follow.
+  void RemoveClumps(std::span<const int> map);
 
   const std::vector<SpherePair>& sphere_pairs() const { return sphere_pairs_; }
   const std::vector<PairKey>& sphere_keys() const { return sphere_keys_; }
@@ -86,14 +103,19 @@ class NeighborList {
   Vec3 Period() const { return period_; }
   double skin() const { return options_.skin; }
   std::int64_t num_builds() const { return num_builds_; }
+  std::int64_t num_geometry_builds() const { return num_geometry_builds_; }
+  std::int64_t num_proxy_updates() const { return num_proxy_updates_; }
   std::size_t num_body_pairs() const { return body_pairs_.size(); }
 
  private:
   Options options_;
   Vec3 period_ = Vec3::Zero();
+  void BuildIncidence(std::size_t num_clumps);
+
   std::vector<BodyPair> body_pairs_;
-  std::vector<Aabb> clump_boxes_;
-  std::vector<Aabb> geometry_boxes_;
+  std::vector<Aabb> clump_boxes_;  // spheres at the last full build, enlarged by skin / 2
+  std::vector<Aabb> proxy_boxes_;  // what the broadphase holds
+  double ghost_margin_ = 0;
   std::vector<SpherePair> sphere_pairs_;
   std::vector<PairKey> sphere_keys_;
   std::vector<ClassRange> sphere_ranges_;
@@ -104,6 +126,8 @@ class NeighborList {
   std::vector<Vec3> sphere_reference_;    // sphere centres at the last build
   std::vector<Vec3> geometry_reference_;  // geometry positions at the last build
   std::int64_t num_builds_ = 0;
+  std::int64_t num_geometry_builds_ = 0;
+  std::int64_t num_proxy_updates_ = 0;
 };
 
 }  // namespace seedbed::collision

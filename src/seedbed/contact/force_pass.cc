@@ -66,7 +66,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
   };
 
 #pragma omp parallel reduction(+ : n_contacts, n_gcontacts, narrow_s, model_s) \
-    reduction(max : max_rel) if (n_tasks + n_gtasks > 2)
+    reduction(max : max_rel) if (n_tasks + n_gtasks > 8)
   {
     Block blk;
 #pragma omp for schedule(dynamic, 4) nowait

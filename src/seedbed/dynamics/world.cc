@@ -26,7 +26,7 @@ int ContactSetup::HistoryStride() const {
 World::World(const WorldOptions& options, ContactSetup setup)
     : options_(options),
       setup_(std::move(setup)),
-      list_({options.skin}),
+      list_({options.skin, options.proxy_slack}),
       force_pass_(setup_.models) {
   if (!(options_.dt > 0) || !std::isfinite(options_.dt)) {
     Fail("time step = ", options_.dt, " s: must be > 0");
@@ -68,6 +68,7 @@ int World::AddClump(const particles::ClumpSpec& spec) {
 void World::RemoveClumps(const std::function<bool(int)>& remove) {
   std::vector<int> map = store_.RemoveIf(remove);
   broadphase_->RemoveClumps(map);
+  list_.RemoveClumps(map);
   topology_changed_ = true;
 }
 
@@ -97,6 +98,12 @@ int World::FindGeometry(const std::string& name) const {
   return -1;
 }
 
+void World::SetTimeStep(double dt) {
+  if (step_ != 0) throw InternalError("World::SetTimeStep after the first step");
+  if (!(dt > 0) || !std::isfinite(dt)) Fail("time step = ", dt, " s: must be > 0");
+  options_.dt = dt;
+}
+
 void World::RestoreClock(double start_time, std::int64_t step) {
   start_time_ = start_time;
   step_ = step;
@@ -113,18 +120,22 @@ void World::UpdateGeometry(double t) {
 void World::HandleExits() {
   const auto& d = options_.domain;
   const int per = options_.periodic.axis;
-  std::vector<int> out;
-  for (std::size_t i = 0; i < store_.NumClumps(); ++i) {
+  const int n = static_cast<int>(store_.NumClumps());
+  auto outside = [&](int i) {
     const Vec3& x = store_.position[i];
     for (int ax = 0; ax < 3; ++ax) {
-      if (ax == per) continue;
-      if (x[ax] < d.lo[ax] || x[ax] > d.hi[ax]) {
-        out.push_back(static_cast<int>(i));
-        break;
-      }
+      if (ax != per && (x[ax] < d.lo[ax] || x[ax] > d.hi[ax])) return true;
     }
+    return false;
+  };
+  int any = 0;
+#pragma omp parallel for schedule(static) reduction(| : any) if (n > 4000)
+  for (int i = 0; i < n; ++i) any |= outside(i) ? 1 : 0;
+  if (!any) return;
+  std::vector<int> out;
+  for (int i = 0; i < n; ++i) {
+    if (outside(i)) out.push_back(i);
   }
-  if (out.empty()) return;
   if (options_.on_exit == WorldOptions::OnExit::kError) {
     const int i = out.front();
     Fail("clump id ", store_.id[i], " left the domain at t = ", time(), " s (position ",
@@ -137,13 +148,16 @@ void World::HandleExits() {
   log::Debug("removed ", out.size(), " clumps that left the domain at t = ", time(), " s");
 }
 
-void World::Rebuild() {
-  HandleExits();
-  broadphase_->SyncBodies(store_, static_cast<int>(geometries_.size()));
+void World::Rebuild(collision::NeighborList::Rebuild kind) {
   std::vector<std::string> names;
   for (const auto& m : setup_.materials) names.push_back(m.name);
-  list_.Build(store_, geometries_, *broadphase_, setup_.classes, names);
-  sphere_history_.Remap(list_.sphere_keys());
+  if (kind == collision::NeighborList::Rebuild::kFull) {
+    broadphase_->SyncBodies(store_);
+    list_.Build(store_, geometries_, *broadphase_, setup_.classes, names);
+    sphere_history_.Remap(list_.sphere_keys());
+  } else {
+    list_.BuildGeometry(store_, geometries_, setup_.classes, names);
+  }
   geometry_history_.Remap(list_.geometry_keys());
   topology_changed_ = false;
 }
@@ -157,7 +171,9 @@ void World::Step() {
   }
 
   auto t0 = Clock::now();
-  if (topology_changed_ || list_.NeedsRebuild(store_, geometries_)) Rebuild();
+  const auto rebuild = topology_changed_ ? collision::NeighborList::Rebuild::kFull
+                                         : list_.NeedsRebuild(store_, geometries_);
+  if (rebuild != collision::NeighborList::Rebuild::kNone) Rebuild(rebuild);
   times_.broadphase += Since(t0);
 
   t0 = Clock::now();
@@ -183,13 +199,13 @@ void World::Step() {
       power += geometry_forces_.power[k];
     }
   }
-  for (auto& g : geometries_) g.work = 0;
   ledger_.geometry_work += power * options_.dt;
   times_.accumulate += Since(t0);
 
   t0 = Clock::now();
   Integrate(store_, options_.gravity, options_.dt);
   store_.UpdateSphereWorld();
+  HandleExits();
   ++step_;
   times_.integrate += Since(t0);
 }

@@ -38,9 +38,10 @@ struct ContactSetup {
 };
 
 struct WorldOptions {
-  double dt = 0;              // time step [s]
-  Vec3 gravity{0, 0, -9.81};  // [m/s^2]
-  double skin = 0.0015;       // neighbour-list skin [m]
+  double dt = 0;                // time step [s]
+  Vec3 gravity{0, 0, -9.81};    // [m/s^2]
+  double skin = 0.0015;         // neighbour-list skin [m]
+  double proxy_slack = 0.0015;  // extra margin of the broadphase boxes [m]
   collision::BroadphaseAlgorithm broadphase = collision::BroadphaseAlgorithm::kSweepAndPrune;
   collision::Aabb domain;            // [m]; clumps whose centre leaves it are handled by on_exit
   collision::PeriodicAxis periodic;  // at most one periodic axis
@@ -83,6 +84,9 @@ class World {
   int AddGeometry(geometry::Geometry g);
   int FindGeometry(const std::string& name) const;  // -1 if absent
 
+  // Sets the time step; only before the first step (InternalError after it).
+  void SetTimeStep(double dt);
+
   void Step();
   // `steps` steps, calling after_step (if given) after each.
   void Run(std::int64_t steps, const std::function<void(World&)>& after_step = {});
@@ -100,6 +104,7 @@ class World {
 
   Energies ComputeEnergies() const;
   const StageTimes& stage_times() const { return times_; }
+  void ResetStageTimes() { times_ = StageTimes{}; }
   const contact::ForcePassStats& last_stats() const { return stats_; }
   const collision::NeighborList& neighbor_list() const { return list_; }
   collision::Broadphase& broadphase() { return *broadphase_; }
@@ -124,7 +129,7 @@ class World {
   void UpdateGeometry(double t);
 
  private:
-  void Rebuild();
+  void Rebuild(collision::NeighborList::Rebuild kind);
   void HandleExits();
 
   WorldOptions options_;

@@ -27,16 +27,12 @@ struct Geometry {
   Quat orientation = Quat::Identity();  // local -> world
   Motion motion;
   int material = 0;
-  // True when the shape does not change along the periodic axis (infinite cylinder along it,
-  // planes containing it), so periodic images need no special treatment.
-  bool invariant_along_periodic = false;
 
   // Derived each step by the world.
   Vec3 position = Vec3::Zero();
   Vec3 velocity = Vec3::Zero();
   Mat3 rotation = Mat3::Identity();
-  Wrench wrench;    // this step's contact wrench
-  double work = 0;  // work done by the geometry on the particles since the start [J]
+  Wrench wrench;  // this step's contact wrench
 
   // Signed distance of a world point and the outward world normal.
   SurfaceDistance DistanceWorld(const Vec3& c) const {

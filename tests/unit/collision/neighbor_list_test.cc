@@ -52,7 +52,7 @@ TEST_P(NeighborListTest, MatchesBruteForceWithPeriodicImages) {
   bo.world = {lo, hi};
   bo.periodic = {1, 0.0, 0.1};
   Broadphase bp(bo);
-  bp.SyncBodies(store, 0);
+  bp.SyncBodies(store);
   const double skin = 0.001;
   NeighborList list({skin});
   PairClassTable classes{1, {0}};
@@ -89,16 +89,67 @@ TEST_P(NeighborListTest, RebuildTriggerFollowsHalfSkin) {
   bo.algorithm = GetParam();
   bo.world = {Vec3::Zero(), Vec3(0.1, 0.1, 0.1)};
   Broadphase bp(bo);
-  bp.SyncBodies(store, 0);
+  bp.SyncBodies(store);
   NeighborList list({0.002});
   list.Build(store, {}, bp, PairClassTable{1, {0}}, {"soil"});
-  EXPECT_FALSE(list.NeedsRebuild(store, {}));
+  using R = NeighborList::Rebuild;
+  EXPECT_EQ(list.NeedsRebuild(store, {}), R::kNone);
   store.position[5].x() += 0.00099;
   store.UpdateSphereWorld();
-  EXPECT_FALSE(list.NeedsRebuild(store, {}));
+  EXPECT_EQ(list.NeedsRebuild(store, {}), R::kNone);
   store.position[5].x() += 0.00002;
   store.UpdateSphereWorld();
-  EXPECT_TRUE(list.NeedsRebuild(store, {}));
+  EXPECT_EQ(list.NeedsRebuild(store, {}), R::kFull);
+}
+
+TEST_P(NeighborListTest, GeometryPairsMatchBruteForceAcrossTheSeam) {
+  // A plane, a roller spanning the periodic axis and a probe straddling the seam.
+  const Vec3 lo(0, 0, 0), hi(0.12, 0.1, 0.08);
+  ParticleStore store = RandomClumps(500, lo, hi, 11);
+  store.UpdateSphereWorld();
+  std::vector<geometry::Geometry> geoms(3);
+  geoms[0].shape = geometry::Shape::Plane();
+  geoms[0].position = Vec3(0, 0, 0.01);
+  geoms[1].shape = geometry::Shape::InfiniteCylinder(0.03);
+  geoms[1].rotation = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitY()).toRotationMatrix();
+  geoms[1].position = Vec3(0.06, 0, 0.09);
+  geoms[2].shape = geometry::Shape::ConeProbe(0.006, 30 * kPi / 180, 0.05);
+  geoms[2].position = Vec3(0.05, 0.099, 0.02);
+  Broadphase::Options bo;
+  bo.algorithm = GetParam();
+  bo.world = {lo, hi};
+  bo.periodic = {1, 0.0, 0.1};
+  Broadphase bp(bo);
+  bp.SyncBodies(store);
+  const double skin = 0.001;
+  NeighborList list({skin, 0.002});
+  PairClassTable classes{1, {0}};
+  list.Build(store, geoms, bp, classes, {"soil"});
+  const double L = 0.1;
+  std::set<std::tuple<int, int, int>> expected;
+  for (std::size_t s = 0; s < store.NumSpheres(); ++s) {
+    for (int g = 0; g < 3; ++g) {
+      const Vec3 c = store.sphere_world[s].centre;
+      const int image = static_cast<int>(std::lround((geoms[g].position.y() - c.y()) / L));
+      const Vec3 shifted = c + Vec3(0, g == 2 ? image * L : 0, 0);
+      if (geoms[g].DistanceWorld(shifted).distance - store.sphere_radius[s] < skin) {
+        expected.insert({static_cast<int>(s), g, g == 2 ? image : 0});
+      }
+    }
+  }
+  std::set<std::tuple<int, int, int>> found;
+  for (const auto& p : list.geometry_pairs()) found.insert({p.sphere, p.geometry, p.image});
+  EXPECT_EQ(found, expected);
+  bool across = false;
+  for (const auto& [s, g, image] : found) across |= g == 2 && image != 0;
+  EXPECT_TRUE(across) << "the probe at the seam must see spheres of the other side";
+
+  // Moving only the probe asks for a geometry rebuild, which finds the pairs at the new place.
+  geoms[2].position.x() += 0.0006;
+  EXPECT_EQ(list.NeedsRebuild(store, geoms), NeighborList::Rebuild::kGeometry);
+  list.BuildGeometry(store, geoms, classes, {"soil"});
+  EXPECT_EQ(list.NeedsRebuild(store, geoms), NeighborList::Rebuild::kNone);
+  EXPECT_EQ(list.num_builds(), 1);
 }
 
 INSTANTIATE_TEST_SUITE_P(Algorithms, NeighborListTest,
@@ -131,7 +182,7 @@ TEST(Broadphase, ExactSphereOverlapAgreesWithBulletCompoundContact) {
   Broadphase::Options bo;
   bo.world = {Vec3::Constant(-1), Vec3::Constant(1)};
   Broadphase bp(bo);
-  bp.SyncBodies(store, 0);
+  bp.SyncBodies(store);
   EXPECT_NEAR(bp.BulletPenetration(store, 0, 1), deepest, 1e-9);
 }
 
