@@ -1,1 +1,2 @@
 # Sources of seedbed::sensors.
+target_sources(seedbed PRIVATE recorder.cc)

@@ -1,0 +1,131 @@
+// Same input, same bits: 1 vs 2 threads, and a run split by a checkpoint and a restart.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cstring>
+#include <filesystem>
+
+#include "seedbed/core/rng.h"
+#include "seedbed/io/checkpoint.h"
+#include "tests/fixtures/world_fixtures.h"
+
+namespace seedbed {
+namespace {
+
+using testing::SpringDashpot;
+
+struct Bed {
+  SpringDashpot model;
+  std::unique_ptr<dynamics::World> world;
+};
+
+// About 400 two- and three-sphere clumps dropped into a box periodic along y.
+std::unique_ptr<Bed> MakeBed() {
+  auto bed = std::make_unique<Bed>();
+  bed->model.kn = 2e3;
+  bed->model.cn = 0.3;
+  bed->model.kt = 1e3;
+  bed->model.ct = 0.1;
+  bed->model.mu = 0.4;
+  dynamics::WorldOptions o =
+      testing::BoxOptions(2e-5, Vec3(-0.01, 0, -0.01), Vec3(0.11, 0.06, 0.3));
+  o.periodic = {1, 0.0, 0.06};
+  o.skin = 0.001;
+  o.proxy_slack = 0.001;
+  bed->world = std::make_unique<dynamics::World>(o, testing::SingleMaterialSetup(&bed->model));
+  geometry::Geometry floor = testing::FloorPlane();
+  bed->world->AddGeometry(floor);
+  for (int side = 0; side < 2; ++side) {
+    geometry::Geometry wall;
+    wall.name = side ? "wall+" : "wall-";
+    wall.shape = geometry::Shape::Plane();
+    wall.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3(side ? -1 : 1, 0, 0));
+    wall.motion = geometry::Motion(Vec3(side ? 0.1 : 0.0, 0, 0));
+    bed->world->AddGeometry(wall);
+  }
+  Rng rng(42);
+  for (int i = 0; i < 400; ++i) {
+    particles::ClumpSpec c;
+    const int k = 2 + static_cast<int>(rng.Index(2));
+    for (int s = 0; s < k; ++s) {
+      c.sphere_centres.push_back(Vec3(0.003 * (s - 0.5 * (k - 1)), rng.Uniform(-1e-3, 1e-3), 0));
+      c.sphere_radii.push_back(rng.Uniform(0.0025, 0.004));
+    }
+    c.mass = 2600 * k * 4.0 / 3.0 * kPi * std::pow(0.0032, 3);
+    c.inertia = c.mass * 1e-5 * Vec3(1, 2.0 + k, 2.2 + k);
+    c.position =
+        Vec3(0.008 + 0.012 * (i % 7), 0.005 + 0.0125 * ((i / 7) % 4), 0.006 + 0.011 * (i / 28));
+    c.velocity = Vec3(rng.Uniform(-0.2, 0.2), rng.Uniform(-0.2, 0.2), -1.0);
+    c.orientation = Quat(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+    bed->world->AddClump(c);
+  }
+  return bed;
+}
+
+bool SameBits(const particles::ParticleStore& a, const particles::ParticleStore& b) {
+  if (a.NumClumps() != b.NumClumps()) return false;
+  const std::size_t n = a.NumClumps();
+  return std::memcmp(a.position.data(), b.position.data(), n * sizeof(Vec3)) == 0 &&
+         std::memcmp(a.velocity.data(), b.velocity.data(), n * sizeof(Vec3)) == 0 &&
+         std::memcmp(a.angular_momentum.data(), b.angular_momentum.data(), n * sizeof(Vec3)) == 0 &&
+         std::memcmp(a.orientation.data(), b.orientation.data(), n * sizeof(Quat)) == 0;
+}
+
+TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  auto one = MakeBed();
+  one->world->Run(4000);
+  omp_set_num_threads(2);
+  auto two = MakeBed();
+  two->world->Run(4000);
+  omp_set_num_threads(saved);
+  ASSERT_GT(one->world->last_stats().sphere_contacts, 100) << "the bed must be in contact";
+  EXPECT_GT(one->world->neighbor_list().num_builds(), 1);
+  EXPECT_TRUE(SameBits(one->world->store(), two->world->store()));
+  EXPECT_EQ(one->world->geometries()[0].wrench.force, two->world->geometries()[0].wrench.force);
+}
+
+TEST(Determinism, RestartFromACheckpointContinuesBitForBit) {
+  const std::string path = ::testing::TempDir() + "/seedbed_restart_test.h5";
+  auto whole = MakeBed();
+  whole->world->Run(2000);
+  io::WriteCheckpoint(path, *whole->world, {"test: true", 42, "test"});
+  whole->world->Run(2000);
+
+  // A fresh world from the same "config": geometry, no particles, same dt.
+  auto fresh = std::make_unique<Bed>();
+  {
+    auto template_bed = MakeBed();
+    fresh->model = template_bed->model;
+    fresh->world = std::make_unique<dynamics::World>(template_bed->world->options(),
+                                                     testing::SingleMaterialSetup(&fresh->model));
+    for (const auto& g : template_bed->world->geometries()) fresh->world->AddGeometry(g);
+  }
+  io::ReadCheckpoint(path, *fresh->world);
+  EXPECT_EQ(fresh->world->step(), 2000);
+  EXPECT_GT(fresh->world->sphere_history().stride(), 0);
+  fresh->world->Run(2000);
+  EXPECT_TRUE(SameBits(whole->world->store(), fresh->world->store()));
+  EXPECT_EQ(whole->world->time(), fresh->world->time());
+  std::filesystem::remove(path);
+}
+
+TEST(Determinism, CheckpointOfAnotherSceneIsRefused) {
+  const std::string path = ::testing::TempDir() + "/seedbed_restart_refused.h5";
+  auto bed = MakeBed();
+  bed->world->Run(10);
+  io::WriteCheckpoint(path, *bed->world, {"test: true", 42, "test"});
+  SpringDashpot model;
+  dynamics::World other(testing::BoxOptions(2e-5, Vec3::Constant(-1), Vec3::Constant(1)),
+                        testing::SingleMaterialSetup(&model));
+  other.AddGeometry(testing::FloorPlane());
+  EXPECT_THROW(io::ReadCheckpoint(path, other), Error);
+  dynamics::World wrong_dt(testing::BoxOptions(1e-5, Vec3::Constant(-1), Vec3::Constant(1)),
+                           testing::SingleMaterialSetup(&model));
+  EXPECT_THROW(io::ReadCheckpoint(path, wrong_dt), Error);
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace seedbed
