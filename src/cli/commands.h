@@ -23,5 +23,6 @@ void ApplyThreads(int threads);
 void AddControlCommand(CLI::App& app);
 void AddFuzzyEvalCommand(CLI::App& app);
 void AddFitCommand(CLI::App& app);
+void AddRunCommand(CLI::App& app);
 
 }  // namespace seedbed::cli

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   seedbed::cli::AddControlCommand(app);
   seedbed::cli::AddFuzzyEvalCommand(app);
   seedbed::cli::AddFitCommand(app);
+  seedbed::cli::AddRunCommand(app);
   app.parse_complete_callback([&] {
     using seedbed::log::Level;
     seedbed::log::SetLevel(quiet ? Level::kError : verbose ? Level::kDebug : Level::kInfo);
