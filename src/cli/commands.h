@@ -25,4 +25,6 @@ void AddFuzzyEvalCommand(CLI::App& app);
 void AddFitCommand(CLI::App& app);
 void AddRunCommand(CLI::App& app);
 
+void AddContactCommand(CLI::App& app);
+
 }  // namespace seedbed::cli
