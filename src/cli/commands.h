@@ -23,6 +23,7 @@ void ApplyThreads(int threads);
 void AddControlCommand(CLI::App& app);
 void AddFuzzyEvalCommand(CLI::App& app);
 void AddFitCommand(CLI::App& app);
+void AddRunCommand(CLI::App& app);
 
 void AddContactCommand(CLI::App& app);
 

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   seedbed::cli::AddControlCommand(app);
   seedbed::cli::AddFuzzyEvalCommand(app);
   seedbed::cli::AddFitCommand(app);
+  seedbed::cli::AddRunCommand(app);
   seedbed::cli::AddContactCommand(app);
   app.parse_complete_callback([&] {
     using seedbed::log::Level;
