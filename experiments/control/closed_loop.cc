@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numeric>
 
 #include "seedbed/core/error.h"
+#include "seedbed/core/progress.h"
 
 namespace seedbed::experiments {
 
@@ -141,6 +143,11 @@ RunResult RunClosedLoop(const RunOptions& options, Controller& controller,
           s.output, s.weight_s, s.c0_s, s.drive_cmd_s, s.rod_mm, s.roller_height_mm, s.depth_mm,
           s.true_force_N, s.compactness_kPa, s.label, s.moving);
 
+  std::unique_ptr<Progress> progress;
+  if (options.progress) {
+    progress =
+        std::make_unique<Progress>("control " + options.name, static_cast<double>(n), "samples");
+  }
   double height_before = cylinder.RollerHeight_mm();
   double rod_before = cylinder.Rod_mm();
   for (std::size_t k = 1; k <= n; ++k) {
@@ -181,7 +188,9 @@ RunResult RunClosedLoop(const RunOptions& options, Controller& controller,
     rod_before = cylinder.Rod_mm();
     height_before = height_now;
     cylinder.Advance(dt, p.force_N);
+    if (progress) progress->Update(static_cast<double>(k));
   }
+  if (progress) progress->Finish();
 
   const double measured = options.track_length_m - options.lead_in_m;
   for (int i = 0; i < options.readings; ++i) {

@@ -43,6 +43,7 @@ struct RunOptions {
   // contact_force_N [N] for contact_hold_s [s].
   double contact_force_N = 300;
   double contact_hold_s = 0.25;
+  bool progress = false;  // show a progress bar (stderr) while the run goes (long DEM runs)
 
   double SetpointAt(double t_s) const;
 };

@@ -94,8 +94,9 @@ Experiment BuildExperiment(const Config& config, const PlantRegistry& plants) {
   return ex;
 }
 
-ExperimentResult RunExperiment(const Config& config, const PlantRegistry& plants) {
+ExperimentResult RunExperiment(const Config& config, const PlantRegistry& plants, bool progress) {
   Experiment ex = BuildExperiment(config, plants);
+  ex.run.progress = progress;
   ElectricCylinder cylinder(ex.cylinder, ex.run.initial_rod_mm);
   ExperimentResult out;
   out.result = RunClosedLoop(ex.run, *ex.controller, cylinder, *ex.plant);

@@ -41,7 +41,9 @@ struct ExperimentResult {
   std::string resolved_config;  // the run's config with every default filled in (YAML)
 };
 
-ExperimentResult RunExperiment(const Config& config, const PlantRegistry& plants = BuiltinPlants());
+// `progress` shows a progress bar while the run goes.
+ExperimentResult RunExperiment(const Config& config, const PlantRegistry& plants = BuiltinPlants(),
+                               bool progress = false);
 
 // The run configs a document describes: itself, or one per element of `runs:`.
 std::vector<Config> ExpandRuns(const Config& root);

@@ -64,7 +64,7 @@ void RunControlCommand(const ControlArgs& args) {
   std::vector<experiments::NamedRun> runs;
   for (const Config& c : experiments::ExpandRuns(root)) {
     experiments::NamedRun named;
-    named.run = experiments::RunExperiment(c);
+    named.run = experiments::RunExperiment(c, experiments::BuiltinPlants(), /*progress=*/true);
     if (named.run.result.controller == "fuzzy") {
       // Rebuild the options from the resolved config for the export.
       Config resolved = Config::FromString(named.run.resolved_config);

@@ -88,17 +88,17 @@ TEST_P(SetpointStep, ForceSettlesWithin300NAndStaysThere) {
                  {"run.seed=" + std::to_string(seed)});
     const double first = SettledFrom(r, 0, 79.9, 300);
     const double second = SettledFrom(r, 80, 1e9, 300);
-    EXPECT_LE(first, 30) << GetParam() << " seed " << seed;
-    EXPECT_LE(second, 80 + 30) << GetParam() << " seed " << seed;
+    EXPECT_LE(first, 15) << GetParam() << " seed " << seed;
+    EXPECT_LE(second, 80 + 15) << GetParam() << " seed " << seed;
     // Raw samples (with 100 N sensor noise) in the band once settled.
     std::size_t n = 0, inside = 0;
     for (std::size_t k = 0; k < r.series.Size(); ++k) {
       const double t = r.series.time_s[k];
-      if (t < 30 || (t >= 80 && t < 110)) continue;
+      if (t < 15 || (t >= 80 && t < 95)) continue;
       ++n;
       inside += std::abs(r.series.force_N[k] - r.series.setpoint_N[k]) <= 300;
     }
-    EXPECT_GT(static_cast<double>(inside) / static_cast<double>(n), 0.9)
+    EXPECT_GT(static_cast<double>(inside) / static_cast<double>(n), 0.95)
         << GetParam() << " seed " << seed;
   }
 }
