@@ -24,6 +24,8 @@ void AddControlCommand(CLI::App& app);
 void AddFuzzyEvalCommand(CLI::App& app);
 void AddFitCommand(CLI::App& app);
 void AddRunCommand(CLI::App& app);
+void AddBedCommand(CLI::App& app);
+void AddCompactCommand(CLI::App& app);
 
 void AddContactCommand(CLI::App& app);
 

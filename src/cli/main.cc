@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
   seedbed::cli::AddFuzzyEvalCommand(app);
   seedbed::cli::AddFitCommand(app);
   seedbed::cli::AddRunCommand(app);
+  seedbed::cli::AddBedCommand(app);
+  seedbed::cli::AddCompactCommand(app);
   seedbed::cli::AddContactCommand(app);
   app.parse_complete_callback([&] {
     using seedbed::log::Level;

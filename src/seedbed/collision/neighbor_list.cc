@@ -119,10 +119,17 @@ void NeighborList::Build(const particles::ParticleStore& store,
     changed.resize(n_clumps);
     for (int i = 0; i < n_clumps; ++i) changed[i] = i;
   }
-  if (per.Enabled() && per.Length() <= 4 * ghost_margin_) {
-    Fail("periodic length ", per.Length(), " m along axis ", "xyz"[per.axis],
-         " is too short for these clumps: it must exceed ", 4 * ghost_margin_,
-         " m (four times the largest clump half-extent with skin)");
+  if (per.Enabled()) {
+    // Minimum image: no clump may reach two images of another, so the period must exceed twice
+    // the largest reach between clump centres (two half-extents, with the skin).
+    double extent = 0;
+    for (const Aabb& b : clump_boxes_)
+      extent = std::max(extent, 0.5 * (b.hi[per.axis] - b.lo[per.axis]));
+    if (per.Length() <= 4 * extent) {
+      Fail("periodic length ", per.Length(), " m along ", "xyz"[per.axis],
+           " is too short for these clumps: it must exceed ", 4 * extent,
+           " m (twice the largest clump size plus the skin)");
+    }
   }
   num_proxy_updates_ += static_cast<std::int64_t>(changed.size());
   broadphase.FindPairs(proxy_boxes_, changed, ghost_margin_, body_pairs_);

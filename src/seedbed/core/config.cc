@@ -344,6 +344,14 @@ std::string Config::OneOf(std::string_view key, const std::string& default_value
   return v;
 }
 
+bool Config::SetDefault(std::string_view key, const std::string& yaml) const {
+  if (Has(key)) return false;
+  if (!node_.IsMap()) FailAt(key, "parent is not a mapping");
+  YAML::Node mutable_node = node_;
+  mutable_node[std::string(key)] = YAML::Load(yaml);
+  return true;
+}
+
 void Config::MarkUsed() const {
   std::vector<std::pair<YAML::Node, std::string>> stack{{node_, path_}};
   while (!stack.empty()) {

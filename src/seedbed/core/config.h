@@ -81,6 +81,10 @@ class Config {
   std::string OneOf(std::string_view key, const std::string& default_value,
                     const std::vector<std::string>& choices) const;
 
+  // Writes `yaml` (parsed as YAML) under `key` if the key is absent; for values a command derives
+  // from other keys (the domain of a soil bin). Returns true if it was written.
+  bool SetDefault(std::string_view key, const std::string& yaml) const;
+
   // Marks this whole subtree as read (for nodes handed on verbatim, e.g. to a plugin that
   // validates its own keys).
   void MarkUsed() const;

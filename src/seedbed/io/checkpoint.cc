@@ -151,24 +151,25 @@ CheckpointInfo ReadCheckpointInfo(const std::string& path) {
 }
 
 void ReadCheckpoint(const std::string& path, dynamics::World& world,
-                    const std::function<void(const Group&)>& extra) {
+                    const std::function<void(const Group&)>& extra, const LoadOptions& options) {
   ReadCheckpointInfo(path);
   H5File f = H5File::OpenRead(path);
   if (world.store().NumClumps() != 0 || world.step() != 0) {
     throw InternalError("ReadCheckpoint needs a world without particles that has not stepped");
   }
   const double dt = f.ReadScalar<double>("run/dt");
-  if (dt != world.dt()) {
+  if (options.restore_clock && dt != world.dt()) {
     Fail(path, ": time step ", dt, " s differs from the configured ", world.dt(), " s");
   }
   // Geometry: same names in the same order; the motion comes from the checkpoint.
   Group geo = f.OpenGroup("geometry");
   auto& geoms = world.geometries();
-  if (geo.Children().size() != geoms.size()) {
-    Fail(path, ": ", geo.Children().size(), " geometries, the config defines ", geoms.size(),
+  const std::size_t stored = geo.Children().size();
+  if (options.same_geometry ? stored != geoms.size() : stored > geoms.size()) {
+    Fail(path, ": ", stored, " geometries, the config defines ", geoms.size(),
          " (checkpoint from another config?)");
   }
-  for (std::size_t i = 0; i < geoms.size(); ++i) {
+  for (std::size_t i = 0; i < stored; ++i) {
     Group g = geo.OpenGroup(std::to_string(i));
     const std::string name = g.ReadString("name");
     if (name != geoms[i].name) {
@@ -181,7 +182,7 @@ void ReadCheckpoint(const std::string& path, dynamics::World& world,
     for (std::size_t k = 0; k < t.size(); ++k) m.AddSegment(t[k], v[k]);
     const auto spin = g.ReadVector<double>("spin", 3);
     m.spin = Vec3(spin[0], spin[1], spin[2]);
-    geoms[i].motion = m;
+    if (options.restore_clock) geoms[i].motion = m;
   }
 
   Group c = f.OpenGroup("clumps");
@@ -229,13 +230,15 @@ void ReadCheckpoint(const std::string& path, dynamics::World& world,
 
   ReadHistory(f.OpenGroup("history/spheres"), world.sphere_history());
   ReadHistory(f.OpenGroup("history/geometry"), world.geometry_history());
-  dynamics::World::EnergyLedger ledger;
-  ledger.started = f.ReadScalar<std::int64_t>("energy/started") != 0;
-  ledger.initial_mechanical = f.ReadScalar<double>("energy/initial_mechanical");
-  ledger.geometry_work = f.ReadScalar<double>("energy/geometry_work");
-  world.RestoreEnergyLedger(ledger);
-  world.RestoreClock(f.ReadScalar<double>("run/start_time"),
-                     f.ReadScalar<std::int64_t>("run/step"));
+  if (options.restore_clock) {
+    dynamics::World::EnergyLedger ledger;
+    ledger.started = f.ReadScalar<std::int64_t>("energy/started") != 0;
+    ledger.initial_mechanical = f.ReadScalar<double>("energy/initial_mechanical");
+    ledger.geometry_work = f.ReadScalar<double>("energy/geometry_work");
+    world.RestoreEnergyLedger(ledger);
+    world.RestoreClock(f.ReadScalar<double>("run/start_time"),
+                       f.ReadScalar<std::int64_t>("run/step"));
+  }
   world.UpdateGeometry(world.time());
   if (extra) extra(f.OpenGroup("extra"));
 }

@@ -30,9 +30,19 @@ void WriteCheckpoint(const std::string& path, const dynamics::World& world,
 // Reads only the provenance (to rebuild the scene before loading the state).
 CheckpointInfo ReadCheckpointInfo(const std::string& path);
 
+struct LoadOptions {
+  // Resume (all true): the clock, geometry motion and energy ledger continue, the time step must
+  // be the same and the geometries must be the same. Starting a new run from a stored packing
+  // (a settled bed): everything false; the world may have geometries after those of the file
+  // (a roller, probes), whose names must then follow the file's.
+  bool restore_clock = true;
+  bool same_geometry = true;
+};
+
 // Loads the state into `world`, which must be freshly built from the same config: no clumps
 // yet, the same geometries by name, the same time step. Errors name the file and what differs.
 void ReadCheckpoint(const std::string& path, dynamics::World& world,
-                    const std::function<void(const Group& extra)>& extra = {});
+                    const std::function<void(const Group& extra)>& extra = {},
+                    const LoadOptions& options = {});
 
 }  // namespace seedbed::io

@@ -99,6 +99,7 @@ void SnapshotWriter::StartSegment(const dynamics::World& world) {
 
 void SnapshotWriter::Write(const dynamics::World& world) {
   const auto& s = world.store();
+  if (s.NumSpheres() == 0) return;
   if (segments_.empty() || segments_.back()->num_spheres != s.NumSpheres() ||
       segments_.back()->num_clumps != s.NumClumps()) {
     StartSegment(world);

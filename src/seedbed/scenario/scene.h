@@ -47,7 +47,7 @@ struct TimeStepReport {
 inline constexpr double kMaxRayleighFraction = 1.0;
 inline constexpr double kMinStepsPerContact = 10.0;
 inline constexpr double kDefaultRayleighFraction = 0.2;
-inline constexpr double kDefaultStepsPerContact = 50.0;
+inline constexpr double kDefaultStepsPerContact = 20.0;
 
 class Scene {
  public:

@@ -1,0 +1,24 @@
+# The README's main job: a small seedbed (0.5 x 0.07 x 0.08 m, about 1200 clods) and one roller
+# pass with probes at v = 1.0 m/s, h = 40 mm. A few minutes on two cores; the default
+# representative slice is configs/slice.yaml.
+seed: 1
+bed:
+  length_m: 0.5
+  width_m: 0.07
+  depth_m: 0.08
+materials:
+  soil: {density: 2600, shear_modulus: 1.0e6, poisson_ratio: 0.28}
+  steel: {density: 7850, youngs_modulus: 2.0e11, poisson_ratio: 0.3}
+contact:
+  pairs:
+    - materials: [soil, soil]
+      model: eepa
+      restitution: 0.55
+      friction: 0.33
+      rolling_friction: 0.15
+    - materials: [soil, steel]
+      model: eepa
+      restitution: 0.45
+      friction: 0.33
+      rolling_friction: 0.15
+probes: {count: 9}

@@ -1,0 +1,48 @@
+// seedbed compact CONFIG --bed bed.h5 --speed V --depth H --out pass.h5: one roller pass with
+// penetrometer probes (scenario/compaction.h).
+#include <cstdio>
+
+#include "seedbed/core/config.h"
+#include "seedbed/core/log.h"
+#include "seedbed/scenario/compaction.h"
+#include "src/cli/commands.h"
+
+namespace seedbed::cli {
+
+namespace {
+struct CompactArgs {
+  ConfigArgs config;
+  std::string bed = "out/bed.h5";
+  std::string out = "out/pass.h5";
+  double speed = 1.0;
+  double depth = 40;
+  int threads = 0;
+  bool resume = false;
+};
+}  // namespace
+
+void AddCompactCommand(CLI::App& app) {
+  auto args = std::make_shared<CompactArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "compact", "One roller pass over a settled bed at a speed and depth, then the probes");
+  AddConfigArgs(*sub, args->config);
+  sub->add_option("--bed,-b", args->bed, "Bed file made by 'seedbed bed'")
+      ->capture_default_str()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--speed,-s", args->speed, "Forward speed v [m/s]")->capture_default_str();
+  sub->add_option("--depth,-d", args->depth, "Compaction depth h below the initial surface [mm]")
+      ->capture_default_str();
+  sub->add_option("--out,-o", args->out, "Output HDF5 file")->capture_default_str();
+  sub->add_flag("--resume", args->resume, "Continue an interrupted pass from its checkpoint");
+  AddThreadsOption(*sub, args->threads);
+  sub->callback([args] {
+    ApplyThreads(args->threads);
+    Config root = Config::LoadFile(args->config.path, args->config.overrides);
+    const scenario::CompactionResult r =
+        scenario::RunCompaction(root, args->bed, args->speed, args->depth, args->out, args->resume);
+    std::printf("compact: %s\n", r.Describe().c_str());
+    std::printf("output: %s\n", args->out.c_str());
+  });
+}
+
+}  // namespace seedbed::cli

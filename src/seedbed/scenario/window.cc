@@ -1,0 +1,66 @@
+#include "seedbed/scenario/window.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "seedbed/core/error.h"
+
+namespace seedbed::scenario {
+
+namespace {
+double Quantile(std::vector<double> v, double q) {
+  const std::size_t k = static_cast<std::size_t>(q * (v.size() - 1) + 0.5);
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+}  // namespace
+
+ContactWindow DetectContactWindow(std::span<const double> t, std::span<const double> f,
+                                  const WindowOptions& o) {
+  const int n = static_cast<int>(f.size());
+  if (n < 8 || t.size() != f.size()) Fail("contact window: need at least 8 force samples");
+  const double top = Quantile(std::vector<double>(f.begin(), f.end()), 0.95);
+  if (!(top > 0)) Fail("contact window: the roller never pressed on the soil (no positive force)");
+  const double onset = o.onset_fraction * top;
+  int i0 = 0, i3 = n - 1;
+  while (i0 < n && f[i0] <= onset) ++i0;
+  while (i3 > i0 && f[i3] <= onset) --i3;
+  if (i3 - i0 < 8) Fail("contact window: the contact lasted only ", i3 - i0 + 1, " samples");
+  const int q1 = i0 + (i3 - i0) / 4, q3 = i3 - (i3 - i0) / 4;
+  std::vector<double> core(f.begin() + q1, f.begin() + q3 + 1);
+  ContactWindow w;
+  w.level = Quantile(core, 0.5);
+  std::vector<double> dev(core.size());
+  for (std::size_t i = 0; i < core.size(); ++i) dev[i] = std::abs(core[i] - w.level);
+  const double spread = 1.4826 * Quantile(dev, 0.5);
+  const double dt = (t[n - 1] - t[0]) / (n - 1);
+  const int half = std::max(0, static_cast<int>(std::lround(0.5 * o.smooth_s / dt)));
+  const double band = std::max(o.band_sigmas * spread / std::sqrt(2.0 * half + 1),
+                               o.band_fraction * std::abs(w.level));
+  auto smoothed = [&](int i) {
+    const int a = std::max(i0, i - half), b = std::min(i3, i + half);
+    double s = 0;
+    for (int k = a; k <= b; ++k) s += f[k];
+    return s / (b - a + 1);
+  };
+  int i1 = i0, i2 = i3;
+  while (i1 < i3 && std::abs(smoothed(i1) - w.level) > band) ++i1;
+  while (i2 > i1 && std::abs(smoothed(i2) - w.level) > band) --i2;
+  if (i2 - i1 < 2) {
+    Fail("contact window: no steady part between t = ", t[i0], " s and ", t[i3],
+         " s (make the bed longer or the pass slower)");
+  }
+  double sum = 0, sum2 = 0;
+  for (int i = i1; i <= i2; ++i) sum += f[i], sum2 += f[i] * f[i];
+  w.samples = i2 - i1 + 1;
+  w.mean = sum / w.samples;
+  w.std = std::sqrt(std::max(0.0, sum2 / w.samples - w.mean * w.mean));
+  w.t0 = t[i0];
+  w.t1 = t[i1];
+  w.t2 = t[i2];
+  w.t3 = t[i3];
+  return w;
+}
+
+}  // namespace seedbed::scenario

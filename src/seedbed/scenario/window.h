@@ -1,0 +1,39 @@
+// The full-contact window t1..t2 of a roller force record (paper Fig. 6): after t0 the force
+// rises as the roller enters the bed, from t1 to t2 it fluctuates about a steady level, after t2
+// it falls as the roller leaves. Fn0 is the mean force over t1..t2.
+//
+// Detection, from the signal alone:
+//   1. the contact period [t0, t3]: the first and last samples above `onset_fraction` of the
+//      95th percentile of the force;
+//   2. the steady level m: the median of the middle half of the contact period, and its spread
+//      s = 1.4826 * MAD there (the standard deviation of a normal signal);
+//   3. with the force smoothed by a centred moving average of `smooth_s`, t1 is the first time
+//      after t0 and t2 the last time before t3 at which the smoothed force is within
+//      band = max(band_sigmas * s / sqrt(samples per window), band_fraction * m) of m;
+//   4. Fn0 = mean of the raw force over [t1, t2], with its standard deviation.
+// Throws seedbed::Error when no window is found (a pass too short for a steady part).
+#pragma once
+
+#include <span>
+
+namespace seedbed::scenario {
+
+struct WindowOptions {
+  double onset_fraction = 0.05;
+  double smooth_s = 0.05;  // [s]
+  double band_sigmas = 3.0;
+  double band_fraction = 0.05;
+};
+
+struct ContactWindow {
+  double t0 = 0, t1 = 0, t2 = 0, t3 = 0;  // [s]
+  double level = 0;                       // median of the middle half
+  double mean = 0;                        // Fn0: mean over [t1, t2]
+  double std = 0;                         // standard deviation over [t1, t2]
+  int samples = 0;                        // in [t1, t2]
+};
+
+ContactWindow DetectContactWindow(std::span<const double> time, std::span<const double> force,
+                                  const WindowOptions& options = {});
+
+}  // namespace seedbed::scenario
