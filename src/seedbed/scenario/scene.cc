@@ -425,7 +425,7 @@ void Scene::FinishSetup() {
     rep.dt = std::min(rayleigh_fraction_ * rep.rayleigh_time,
                       rep.contact_duration / kDefaultStepsPerContact);
   }
-  world_->SetTimeStep(rep.dt);
+  if (rep.dt != world_->dt()) world_->SetTimeStep(rep.dt);  // equal after a restart
   time_step_ = rep;
   log::Info("time step: ", rep.Describe());
 }
