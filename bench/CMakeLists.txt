@@ -7,3 +7,7 @@ if(bench_sources)
                         benchmark::benchmark_main)
   target_include_directories(seedbed_bench PRIVATE ${CMAKE_SOURCE_DIR})
 endif()
+
+# Exports the clumps of a checkpoint as a packing CSV (how bench/data/bed_clumps.csv was made).
+add_executable(seedbed_checkpoint_to_csv tools/checkpoint_to_csv.cc)
+target_link_libraries(seedbed_checkpoint_to_csv PRIVATE seedbed seedbed_warnings)
