@@ -7,6 +7,7 @@
 #include "seedbed/core/error.h"
 #include "seedbed/core/log.h"
 #include "seedbed/core/version.h"
+#include "seedbed/scenario/run_context.h"
 #include "src/cli/commands.h"
 
 namespace seedbed::cli {
@@ -31,6 +32,7 @@ void ApplyThreads(int threads) {
 }  // namespace seedbed::cli
 
 int main(int argc, char** argv) {
+  seedbed::scenario::RecordBaselineRss();
   CLI::App app{"seedbed: discrete-element simulation of seedbed compaction"};
   app.set_version_flag("--version", std::string("seedbed ") + seedbed::kVersion);
   bool quiet = false, verbose = false;

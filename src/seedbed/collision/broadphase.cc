@@ -238,9 +238,6 @@ void Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const int> cha
     if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
     out.push_back(p);
   }
-  std::sort(out.begin(), out.end(), [](const BodyPair& x, const BodyPair& y) {
-    return std::tie(x.a, x.b, x.image_a, x.image_b) < std::tie(y.a, y.b, y.image_a, y.image_b);
-  });
 }
 
 double Broadphase::BulletPenetration(const particles::ParticleStore& store, int clump_a,

@@ -70,7 +70,8 @@ class Broadphase {
   void RemoveClumps(std::span<const int> map);
 
   // Moves the clumps listed in `changed` to their boxes (unwrapped coordinates, `boxes` indexed
-  // by clump; wrapping happens here) and collects all overlapping pairs, sorted by (a, b).
+  // by clump; wrapping happens here) and collects all overlapping pairs in Bullet's order (the
+  // neighbour list sorts what it keeps).
   // `ghost_margin` must not change unless every clump is listed.
   void FindPairs(std::span<const Aabb> boxes, std::span<const int> changed, double ghost_margin,
                  std::vector<BodyPair>& out);

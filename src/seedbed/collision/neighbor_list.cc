@@ -244,12 +244,16 @@ NeighborList::Rebuild NeighborList::NeedsRebuild(
     moved |= (store.sphere_world[s].centre - sphere_reference_[s]).squaredNorm() > limit2;
   }
   if (moved) return Rebuild::kFull;
+  return GeometryMoved(geometries) ? Rebuild::kGeometry : Rebuild::kNone;
+}
+
+bool NeighborList::GeometryMoved(std::span<const geometry::Geometry> geometries) const {
+  if (geometry_reference_.size() != geometries.size()) return true;
+  const double limit2 = 0.25 * options_.skin * options_.skin;
   for (std::size_t g = 0; g < geometries.size(); ++g) {
-    if ((geometries[g].position - geometry_reference_[g]).squaredNorm() > limit2) {
-      return Rebuild::kGeometry;
-    }
+    if ((geometries[g].position - geometry_reference_[g]).squaredNorm() > limit2) return true;
   }
-  return Rebuild::kNone;
+  return false;
 }
 
 }  // namespace seedbed::collision

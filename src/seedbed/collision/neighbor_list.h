@@ -90,6 +90,9 @@ class NeighborList {
                      const std::vector<std::string>& material_names);
   Rebuild NeedsRebuild(const particles::ParticleStore& store,
                        std::span<const geometry::Geometry> geometries) const;
+  // The geometry part of NeedsRebuild alone (the world checks the spheres while integrating).
+  bool GeometryMoved(std::span<const geometry::Geometry> geometries) const;
+  const std::vector<Vec3>& sphere_reference() const { return sphere_reference_; }
   // After ParticleStore::RemoveIf (map[old] = new index or -1); a Build() must follow.
   void RemoveClumps(std::span<const int> map);
 

@@ -7,11 +7,11 @@
 
 namespace seedbed::contact {
 
-void PairForces::Resize(std::size_t n, bool with_power) {
-  force.resize(n);
-  torque_a.resize(n);
-  torque_b.resize(n);
-  power.resize(with_power ? n : 0);
+void PairForces::Reset(std::size_t n, bool with_power) {
+  force.assign(n, Vec3::Zero());
+  torque_a.assign(n, Vec3::Zero());
+  torque_b.assign(n, Vec3::Zero());
+  power.assign(with_power ? n : 0, 0.0);
 }
 
 namespace {
@@ -50,8 +50,15 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
                               PairForces& sphere_forces, PairForces& geometry_forces) const {
   const auto& pairs = list.sphere_pairs();
   const auto& gpairs = list.geometry_pairs();
-  sphere_forces.Resize(pairs.size(), false);
-  geometry_forces.Resize(gpairs.size(), true);
+  // After a rebuild the pair indices mean other pairs: start from zero results.
+  const std::int64_t generation = list.num_builds() + list.num_geometry_builds();
+  if (generation != sphere_forces.generation || pairs.size() != sphere_forces.force.size()) {
+    sphere_forces.Reset(pairs.size(), false);
+  }
+  if (generation != geometry_forces.generation || gpairs.size() != geometry_forces.force.size()) {
+    geometry_forces.Reset(gpairs.size(), true);
+  }
+  sphere_forces.generation = geometry_forces.generation = generation;
   const Vec3 period = list.Period();
   const std::vector<Task> tasks = MakeTasks(list.sphere_ranges());
   const std::vector<Task> gtasks = MakeTasks(list.geometry_ranges());
@@ -83,10 +90,13 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         const double dist2 = d.squaredNorm();
         const double rsum = sa.radius + sb.radius;
         if (dist2 >= rsum * rsum) {
-          if (sphere_history.Active(k)) sphere_history.Reset(k);
-          sphere_forces.force[k].setZero();
-          sphere_forces.torque_a[k].setZero();
-          sphere_forces.torque_b[k].setZero();
+          // Results of a pair not touching last step are zero already.
+          if (sphere_history.Active(k)) {
+            sphere_history.Reset(k);
+            sphere_forces.force[k].setZero();
+            sphere_forces.torque_a[k].setZero();
+            sphere_forces.torque_b[k].setZero();
+          }
           continue;
         }
         const double dist = std::sqrt(dist2);
@@ -148,11 +158,13 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         const Vec3 centre = sa.centre + shift;
         const geometry::SurfaceDistance sd = g.DistanceWorld(centre);
         if (sd.distance >= sa.radius) {
-          if (geometry_history.Active(k)) geometry_history.Reset(k);
-          geometry_forces.force[k].setZero();
-          geometry_forces.torque_a[k].setZero();
-          geometry_forces.torque_b[k].setZero();
-          geometry_forces.power[k] = 0;
+          if (geometry_history.Active(k)) {
+            geometry_history.Reset(k);
+            geometry_forces.force[k].setZero();
+            geometry_forces.torque_a[k].setZero();
+            geometry_forces.torque_b[k].setZero();
+            geometry_forces.power[k] = 0;
+          }
           continue;
         }
         const double overlap = sa.radius - sd.distance;

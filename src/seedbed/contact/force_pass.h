@@ -7,7 +7,8 @@
 // summed here: the per-clump sums happen afterwards in pair order, so results are the same bits
 // for any number of threads.
 //
-// A pair that is not touching has its history reset and its results zeroed.
+// A pair that is not touching has its history reset and its results zeroed (once, when it
+// separates; after a neighbour-list rebuild all results start at zero).
 #pragma once
 
 #include <span>
@@ -23,11 +24,12 @@ namespace seedbed::contact {
 
 // Results per pair.
 struct PairForces {
-  std::vector<Vec3> force;     // on side b (sphere pair) or on the geometry [N]
-  std::vector<Vec3> torque_a;  // on the clump of side a / the sphere's clump, about its COM [N m]
-  std::vector<Vec3> torque_b;  // on the clump of side b / on the geometry about its position
-  std::vector<double> power;   // geometry pairs: power the geometry delivers to the particle [W]
-  void Resize(std::size_t n, bool with_power);
+  std::vector<Vec3> force;       // on side b (sphere pair) or on the geometry [N]
+  std::vector<Vec3> torque_a;    // on the clump of side a / the sphere's clump, about its COM [N m]
+  std::vector<Vec3> torque_b;    // on the clump of side b / on the geometry about its position
+  std::vector<double> power;     // geometry pairs: power the geometry delivers to the particle [W]
+  std::int64_t generation = -1;  // neighbour-list builds these results belong to
+  void Reset(std::size_t n, bool with_power);
 };
 
 struct ForcePassStats {

@@ -4,13 +4,12 @@
 
 namespace seedbed::dynamics {
 
-void AccumulatePairForces(const collision::Incidence& incidence,
-                          const contact::PairForces& sphere_forces,
-                          const contact::PairForces& geometry_forces,
-                          particles::ParticleStore& store) {
-  const int n = static_cast<int>(store.NumClumps());
-#pragma omp parallel for schedule(static) if (n > 2000)
-  for (int i = 0; i < n; ++i) {
+namespace {
+
+inline void SumPairs(int i, const collision::Incidence& incidence,
+                     const contact::PairForces& sphere_forces,
+                     const contact::PairForces& geometry_forces, particles::ParticleStore& store) {
+  {
     Vec3 f = Vec3::Zero();
     Vec3 t = Vec3::Zero();
     for (int e = incidence.offsets[i]; e < incidence.offsets[i + 1]; ++e) {
@@ -36,51 +35,129 @@ void AccumulatePairForces(const collision::Incidence& incidence,
   }
 }
 
+}  // namespace
+
+void AccumulatePairForces(const collision::Incidence& incidence,
+                          const contact::PairForces& sphere_forces,
+                          const contact::PairForces& geometry_forces,
+                          particles::ParticleStore& store) {
+  const int n = static_cast<int>(store.NumClumps());
+#pragma omp parallel for schedule(static) if (n > 2000)
+  for (int i = 0; i < n; ++i) SumPairs(i, incidence, sphere_forces, geometry_forces, store);
+}
+
 namespace {
 
-// Rotation about body axis k by angle phi as a quaternion.
-Quat AxisRotation(int k, double phi) {
-  const double s = std::sin(0.5 * phi), c = std::cos(0.5 * phi);
-  Quat q(c, 0, 0, 0);
-  q.vec()[k] = s;
-  return q;
+// sin and cos of x; for the small angles of one time step by their series, to full double
+// precision (the first omitted terms are below 2e-20 relative for |x| < 0.01).
+inline void SinCos(double x, double& s, double& c) {
+  const double x2 = x * x;
+  if (x2 < 1e-4) {
+    s = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42 * (1 - x2 / 72))));
+    c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56)));
+  } else {
+    s = std::sin(x);
+    c = std::cos(x);
+  }
 }
 
 }  // namespace
 
 void RotateFree(Quat& q, const Vec3& inertia, const Vec3& angular_momentum, double dt) {
   if (inertia.x() == inertia.y() && inertia.y() == inertia.z()) {
+    // A sphere: one exact rotation about w = L / I.
     const Vec3 w = angular_momentum / inertia.x();
-    const double angle = w.norm() * dt;
-    if (angle > 0) q = Quat(Eigen::AngleAxisd(angle, w / w.norm())) * q;
-    q.normalize();
+    const double rate = w.norm();
+    if (rate > 0) {
+      double s, c;
+      SinCos(0.5 * rate * dt, s, c);
+      const Vec3 axis = w * (s / rate);
+      q = Quat(c, axis.x(), axis.y(), axis.z()) * q;
+      q.normalize();
+    }
     return;
   }
   // Body-frame angular momentum; each sub-step rotates the body about principal axis k by
   // phi = pi_k h / I_k, which rotates pi (seen from the body) by -phi about the same axis.
   Vec3 pi = q.conjugate() * angular_momentum;
-  static constexpr int kAxis[5] = {0, 1, 2, 1, 0};
-  static constexpr double kFraction[5] = {0.5, 0.5, 1.0, 0.5, 0.5};
-  for (int s = 0; s < 5; ++s) {
-    const int k = kAxis[s];
-    const double phi = pi[k] / inertia[k] * dt * kFraction[s];
-    const Quat r = AxisRotation(k, phi);
-    q = q * r;
-    pi = r.conjugate() * pi;
-  }
+  double w = q.w(), x = q.x(), y = q.y(), z = q.z();
+  auto sub = [&]<int k>(double h) {
+    double s, c;
+    SinCos(0.5 * pi[k] / inertia[k] * h, s, c);
+    // q <- q * (c, s e_k), written out for each axis.
+    double nw, nx, ny, nz;
+    if constexpr (k == 0) {
+      nw = w * c - x * s, nx = x * c + w * s, ny = y * c + z * s, nz = z * c - y * s;
+    } else if constexpr (k == 1) {
+      nw = w * c - y * s, nx = x * c - z * s, ny = y * c + w * s, nz = z * c + x * s;
+    } else {
+      nw = w * c - z * s, nx = x * c + y * s, ny = y * c - x * s, nz = z * c + w * s;
+    }
+    w = nw, x = nx, y = ny, z = nz;
+    // pi <- R_k(-phi) pi with cos phi = c^2 - s^2, sin phi = 2 s c.
+    constexpr int a = (k + 1) % 3, b = (k + 2) % 3;
+    const double cp = c * c - s * s, sp = 2 * s * c;
+    const double pa = pi[a], pb = pi[b];
+    pi[a] = cp * pa + sp * pb;
+    pi[b] = -sp * pa + cp * pb;
+  };
+  const double half = 0.5 * dt;
+  sub.template operator()<0>(half);
+  sub.template operator()<1>(half);
+  sub.template operator()<2>(dt);
+  sub.template operator()<1>(half);
+  sub.template operator()<0>(half);
+  q = Quat(w, x, y, z);
   q.normalize();
 }
+
+namespace {
+
+inline void IntegrateClump(int i, const Vec3& gravity, double dt, particles::ParticleStore& store) {
+  store.velocity[i] += (store.force[i] * store.inv_mass[i] + gravity) * dt;
+  store.position[i] += store.velocity[i] * dt;
+  store.angular_momentum[i] += store.torque[i] * dt;
+  RotateFree(store.orientation[i], store.inertia[i], store.angular_momentum[i], dt);
+  store.angular_velocity[i] = store.AngularVelocityOf(i);
+}
+
+}  // namespace
 
 void Integrate(particles::ParticleStore& store, const Vec3& gravity, double dt) {
   const int n = static_cast<int>(store.NumClumps());
 #pragma omp parallel for schedule(static) if (n > 1000)
+  for (int i = 0; i < n; ++i) IntegrateClump(i, gravity, dt, store);
+}
+
+AdvanceFlags AdvanceClumps(const collision::Incidence& incidence,
+                           const contact::PairForces& sphere_forces,
+                           const contact::PairForces& geometry_forces, const Vec3& gravity,
+                           double dt, const AdvanceChecks& checks,
+                           particles::ParticleStore& store) {
+  const int n = static_cast<int>(store.NumClumps());
+  const std::vector<Vec3>* ref = checks.sphere_reference;
+  const bool have_ref = ref && ref->size() == store.NumSpheres();
+  int moved = have_ref ? 0 : 1;
+  int exited = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved, exited) if (n > 1000)
   for (int i = 0; i < n; ++i) {
-    store.velocity[i] += (store.force[i] * store.inv_mass[i] + gravity) * dt;
-    store.position[i] += store.velocity[i] * dt;
-    store.angular_momentum[i] += store.torque[i] * dt;
-    RotateFree(store.orientation[i], store.inertia[i], store.angular_momentum[i], dt);
-    store.angular_velocity[i] = store.AngularVelocityOf(static_cast<int>(i));
+    SumPairs(i, incidence, sphere_forces, geometry_forces, store);
+    IntegrateClump(i, gravity, dt, store);
+    store.UpdateClumpSpheres(i);
+    if (have_ref) {
+      for (int s = store.first_sphere[i]; s < store.first_sphere[i + 1]; ++s) {
+        moved |= ((store.sphere_world[s].centre - (*ref)[s]).squaredNorm() > checks.limit2) ? 1 : 0;
+      }
+    }
+    const Vec3& x = store.position[i];
+    for (int ax = 0; ax < 3; ++ax) {
+      if (ax != checks.periodic_axis &&
+          (x[ax] < checks.domain.lo[ax] || x[ax] > checks.domain.hi[ax])) {
+        exited = 1;
+      }
+    }
   }
+  return {moved != 0, exited != 0};
 }
 
 }  // namespace seedbed::dynamics

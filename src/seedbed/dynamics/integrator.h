@@ -12,7 +12,7 @@
 // no drift). The gyroscopic term is contained in the free rotation. Spheres (equal moments)
 // rotate exactly about w = L / I. Angular velocity is always derived, w = R I^-1 R^T L.
 //
-// Both are per clump with no shared writes, so results do not depend on the thread count.
+// Everything is per clump with no shared writes, so results do not depend on the thread count.
 #pragma once
 
 #include <span>
@@ -31,6 +31,26 @@ void AccumulatePairForces(const collision::Incidence& incidence,
 
 // One step of dt [s] under the accumulated forces plus gravity [m/s^2].
 void Integrate(particles::ParticleStore& store, const Vec3& gravity, double dt);
+
+// What the step after this one needs to know about the new positions.
+struct AdvanceChecks {
+  const std::vector<Vec3>* sphere_reference = nullptr;  // sphere centres at the last full build
+  double limit2 = 0;                                    // (half the skin)^2 [m^2]
+  collision::Aabb domain;                               // clumps must stay inside (COM)
+  int periodic_axis = -1;                               // not checked along this axis
+};
+struct AdvanceFlags {
+  bool moved = false;   // some sphere moved more than half the skin since the last build
+  bool exited = false;  // some clump left the domain
+};
+
+// The dynamics stage in one pass over the clumps (one parallel region per step): the pair
+// results of each clump summed in pair order into store.force / store.torque, the integration,
+// the new sphere centres, and the checks the next step needs.
+AdvanceFlags AdvanceClumps(const collision::Incidence& incidence,
+                           const contact::PairForces& sphere_forces,
+                           const contact::PairForces& geometry_forces, const Vec3& gravity,
+                           double dt, const AdvanceChecks& checks, particles::ParticleStore& store);
 
 // Free rotation of one body for dt: updates q (body -> world) with L fixed. Exposed for tests.
 void RotateFree(Quat& q, const Vec3& inertia, const Vec3& angular_momentum, double dt);

@@ -149,6 +149,7 @@ void World::HandleExits() {
 }
 
 void World::Rebuild(collision::NeighborList::Rebuild kind) {
+  spheres_moved_ = false;
   std::vector<std::string> names;
   for (const auto& m : setup_.materials) names.push_back(m.name);
   if (kind == collision::NeighborList::Rebuild::kFull) {
@@ -171,9 +172,11 @@ void World::Step() {
   }
 
   auto t0 = Clock::now();
-  const auto rebuild = topology_changed_ ? collision::NeighborList::Rebuild::kFull
-                                         : list_.NeedsRebuild(store_, geometries_);
-  if (rebuild != collision::NeighborList::Rebuild::kNone) Rebuild(rebuild);
+  using Kind = collision::NeighborList::Rebuild;
+  const Kind rebuild = topology_changed_ || spheres_moved_ ? Kind::kFull
+                       : list_.GeometryMoved(geometries_)  ? Kind::kGeometry
+                                                           : Kind::kNone;
+  if (rebuild != Kind::kNone) Rebuild(rebuild);
   times_.broadphase += Since(t0);
 
   t0 = Clock::now();
@@ -186,7 +189,6 @@ void World::Step() {
   times_.narrowphase += pass * (1 - model_share);
 
   t0 = Clock::now();
-  AccumulatePairForces(list_.incidence(), sphere_forces_, geometry_forces_, store_);
   for (auto& g : geometries_) g.wrench = geometry::Wrench{};
   const auto& gpairs = list_.geometry_pairs();
   double power = 0;
@@ -203,9 +205,15 @@ void World::Step() {
   times_.accumulate += Since(t0);
 
   t0 = Clock::now();
-  Integrate(store_, options_.gravity, options_.dt);
-  store_.UpdateSphereWorld();
-  HandleExits();
+  AdvanceChecks checks;
+  checks.sphere_reference = &list_.sphere_reference();
+  checks.limit2 = 0.25 * options_.skin * options_.skin;
+  checks.domain = options_.domain;
+  checks.periodic_axis = options_.periodic.axis;
+  const AdvanceFlags flags = AdvanceClumps(list_.incidence(), sphere_forces_, geometry_forces_,
+                                           options_.gravity, options_.dt, checks, store_);
+  spheres_moved_ = flags.moved;
+  if (flags.exited) HandleExits();
   ++step_;
   times_.integrate += Since(t0);
 }

@@ -123,7 +123,7 @@ class World {
   };
   const EnergyLedger& energy_ledger() const { return ledger_; }
   void RestoreEnergyLedger(const EnergyLedger& ledger) { ledger_ = ledger; }
-  // Forces a neighbour-list rebuild before the next step.
+  // Forces a neighbour-list rebuild before the next step (needed after moving clumps by hand).
   void InvalidateNeighborList() { topology_changed_ = true; }
   // Moves kinematic geometry to time t (done at the start of every step).
   void UpdateGeometry(double t);
@@ -150,6 +150,7 @@ class World {
   std::int64_t step_ = 0;
   std::int64_t num_removed_ = 0;
   bool topology_changed_ = true;
+  bool spheres_moved_ = true;  // computed while integrating, used by the next step
 };
 
 }  // namespace seedbed::dynamics

@@ -154,7 +154,7 @@ void ReadCheckpoint(const std::string& path, dynamics::World& world,
                     const std::function<void(const Group&)>& extra, const LoadOptions& options) {
   ReadCheckpointInfo(path);
   H5File f = H5File::OpenRead(path);
-  if (world.store().NumClumps() != 0 || world.step() != 0) {
+  if ((!options.particles_only && world.store().NumClumps() != 0) || world.step() != 0) {
     throw InternalError("ReadCheckpoint needs a world without particles that has not stepped");
   }
   const double dt = f.ReadScalar<double>("run/dt");
@@ -162,27 +162,29 @@ void ReadCheckpoint(const std::string& path, dynamics::World& world,
     Fail(path, ": time step ", dt, " s differs from the configured ", world.dt(), " s");
   }
   // Geometry: same names in the same order; the motion comes from the checkpoint.
-  Group geo = f.OpenGroup("geometry");
   auto& geoms = world.geometries();
-  const std::size_t stored = geo.Children().size();
-  if (options.same_geometry ? stored != geoms.size() : stored > geoms.size()) {
-    Fail(path, ": ", stored, " geometries, the config defines ", geoms.size(),
-         " (checkpoint from another config?)");
-  }
-  for (std::size_t i = 0; i < stored; ++i) {
-    Group g = geo.OpenGroup(std::to_string(i));
-    const std::string name = g.ReadString("name");
-    if (name != geoms[i].name) {
-      Fail(path, ": geometry ", i, " is '", name, "', the config has '", geoms[i].name, "'");
+  const std::size_t stored = options.particles_only ? 0 : f.OpenGroup("geometry").Children().size();
+  if (!options.particles_only) {
+    Group geo = f.OpenGroup("geometry");
+    if (options.same_geometry ? stored != geoms.size() : stored > geoms.size()) {
+      Fail(path, ": ", stored, " geometries, the config defines ", geoms.size(),
+           " (checkpoint from another config?)");
     }
-    const auto p = g.ReadVector<double>("start_position", 3);
-    geometry::Motion m(Vec3(p[0], p[1], p[2]), g.ReadScalar<double>("start_time"));
-    const auto t = g.ReadVector<double>("segment_start");
-    const auto v = Vec3s(g.ReadMatrix<double>("segment_velocity", 3, t.size()));
-    for (std::size_t k = 0; k < t.size(); ++k) m.AddSegment(t[k], v[k]);
-    const auto spin = g.ReadVector<double>("spin", 3);
-    m.spin = Vec3(spin[0], spin[1], spin[2]);
-    if (options.restore_clock) geoms[i].motion = m;
+    for (std::size_t i = 0; i < stored; ++i) {
+      Group g = geo.OpenGroup(std::to_string(i));
+      const std::string name = g.ReadString("name");
+      if (name != geoms[i].name) {
+        Fail(path, ": geometry ", i, " is '", name, "', the config has '", geoms[i].name, "'");
+      }
+      const auto p = g.ReadVector<double>("start_position", 3);
+      geometry::Motion m(Vec3(p[0], p[1], p[2]), g.ReadScalar<double>("start_time"));
+      const auto t = g.ReadVector<double>("segment_start");
+      const auto v = Vec3s(g.ReadMatrix<double>("segment_velocity", 3, t.size()));
+      for (std::size_t k = 0; k < t.size(); ++k) m.AddSegment(t[k], v[k]);
+      const auto spin = g.ReadVector<double>("spin", 3);
+      m.spin = Vec3(spin[0], spin[1], spin[2]);
+      if (options.restore_clock) geoms[i].motion = m;
+    }
   }
 
   Group c = f.OpenGroup("clumps");
@@ -228,8 +230,10 @@ void ReadCheckpoint(const std::string& path, dynamics::World& world,
   store.SetNextId(static_cast<std::uint64_t>(f.ReadScalar<std::int64_t>("run/next_id")));
   store.UpdateSphereWorld();
 
-  ReadHistory(f.OpenGroup("history/spheres"), world.sphere_history());
-  ReadHistory(f.OpenGroup("history/geometry"), world.geometry_history());
+  if (!options.particles_only) {
+    ReadHistory(f.OpenGroup("history/spheres"), world.sphere_history());
+    ReadHistory(f.OpenGroup("history/geometry"), world.geometry_history());
+  }
   if (options.restore_clock) {
     dynamics::World::EnergyLedger ledger;
     ledger.started = f.ReadScalar<std::int64_t>("energy/started") != 0;

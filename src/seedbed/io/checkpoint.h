@@ -37,6 +37,8 @@ struct LoadOptions {
   // (a roller, probes), whose names must then follow the file's.
   bool restore_clock = true;
   bool same_geometry = true;
+  // Only the clumps (no geometry, no contact history): a packing to start another scene from.
+  bool particles_only = false;
 };
 
 // Loads the state into `world`, which must be freshly built from the same config: no clumps

@@ -153,15 +153,7 @@ std::vector<int> ParticleStore::RemoveIf(const std::function<bool(int)>& remove)
 void ParticleStore::UpdateSphereWorld() {
   const int n = static_cast<int>(NumClumps());
 #pragma omp parallel for schedule(static) if (n > 2000)
-  for (int i = 0; i < n; ++i) {
-    const int s0 = first_sphere[i], s1 = first_sphere[i + 1];
-    if (s1 - s0 == 1 && sphere_offset[s0].isZero(0.0)) {
-      sphere_world[s0].centre = position[i];
-      continue;
-    }
-    const Mat3 r = orientation[i].toRotationMatrix();
-    for (int s = s0; s < s1; ++s) sphere_world[s].centre = position[i] + r * sphere_offset[s];
-  }
+  for (int i = 0; i < n; ++i) UpdateClumpSpheres(i);
 }
 
 Vec3 ParticleStore::AngularVelocityOf(int i) const {

@@ -57,8 +57,18 @@ class ParticleStore {
   std::uint64_t NextId() const { return next_id_; }
   void SetNextId(std::uint64_t next) { next_id_ = next; }
 
-  // sphere_world[s] from the clump states; returns nothing, parallel over clumps.
+  // sphere_world[s] from the clump states, parallel over clumps.
   void UpdateSphereWorld();
+  // The same for the spheres of clump i.
+  void UpdateClumpSpheres(int i) {
+    const int s0 = first_sphere[i], s1 = first_sphere[i + 1];
+    if (s1 - s0 == 1 && sphere_offset[s0].isZero(0.0)) {
+      sphere_world[s0].centre = position[i];
+      return;
+    }
+    const Mat3 r = orientation[i].toRotationMatrix();
+    for (int s = s0; s < s1; ++s) sphere_world[s].centre = position[i] + r * sphere_offset[s];
+  }
   // World-frame angular velocity from angular momentum: w = R I^-1 R^T L.
   Vec3 AngularVelocityOf(int i) const;
   // Throws seedbed::Error naming the first clump with a non-finite state.

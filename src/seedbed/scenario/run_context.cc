@@ -20,6 +20,7 @@ namespace seedbed::scenario {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
+std::size_t g_baseline_rss = 0;
 
 extern "C" void OnSignal(int) { g_interrupted = true; }
 
@@ -47,6 +48,8 @@ std::size_t PeakRss() {
 }
 
 bool RunContext::Interrupted() { return g_interrupted; }
+
+void RecordBaselineRss() { g_baseline_rss = CurrentRss(); }
 
 OutputOptions OutputOptions::FromConfig(const Config& node) {
   OutputOptions o;
@@ -81,7 +84,7 @@ RunContext::RunContext(Scene& scene, const OutputOptions& output,
                        const sensors::RecorderOptions& sensors, std::string kind, bool resume)
     : scene_(scene), output_(output), kind_(std::move(kind)) {
   InstallHandlers();
-  baseline_rss_ = CurrentRss();
+  baseline_rss_ = g_baseline_rss > 0 ? g_baseline_rss : CurrentRss();
   std::filesystem::path dir = std::filesystem::path(output_.file).parent_path();
   if (!dir.empty()) std::filesystem::create_directories(dir);
   dynamics::World& world = scene_.world();

@@ -102,5 +102,8 @@ class RunContext {
 // Resident set size of this process now and at its peak [bytes].
 std::size_t CurrentRss();
 std::size_t PeakRss();
+// Records the current RSS as the process's baseline (before any scene exists); the memory per
+// sphere in run summaries is (peak - baseline) / spheres. main() calls it first thing.
+void RecordBaselineRss();
 
 }  // namespace seedbed::scenario

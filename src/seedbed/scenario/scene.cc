@@ -7,6 +7,7 @@
 
 #include "seedbed/core/log.h"
 #include "seedbed/core/rng.h"
+#include "seedbed/io/checkpoint.h"
 #include "seedbed/io/csv.h"
 #include "seedbed/particles/clump_template.h"
 
@@ -266,7 +267,17 @@ void Scene::ImportParticles(const Config& node) {
   // A CSV of spheres (x_m, y_m, z_m, radius_m), each a single-sphere clump; or of clumps
   // (x_m, y_m, z_m, qw, qx, qy, qz, template, scale) built from the templates.
   const std::string file = node.Require<std::string>("file");
-  const std::string format = node.OneOf("format", "spheres", {"spheres", "clumps"});
+  const std::string format = node.OneOf("format", "spheres", {"spheres", "clumps", "checkpoint"});
+  if (format == "checkpoint") {
+    // The clumps of a seedbed checkpoint or bed file, with their exact state.
+    if (node.Has("material") || node.Has("offset")) {
+      Fail(node.Origin(), ": ", node.KeyPath("format"),
+           ": a checkpoint keeps its own materials and positions (no material or offset)");
+    }
+    io::ReadCheckpoint(file, *world_, {},
+                       {.restore_clock = false, .same_geometry = false, .particles_only = true});
+    return;
+  }
   const int material = node.Has("material")
                            ? table_->MaterialIndex(node.Require<std::string>("material"))
                            : particle_material_;
