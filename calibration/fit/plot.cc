@@ -1,14 +1,9 @@
 #include "calibration/fit/plot.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -18,23 +13,11 @@
 #include "seedbed/core/error.h"
 #include "seedbed/io/atomic_file.h"
 
-extern char** environ;
-
 namespace seedbed::calibration {
 
 using nlohmann::json;
 
-std::string PlotPython() { return SEEDBED_PYTHON; }
-
-std::string PlotScript() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const auto installed = exe.parent_path().parent_path() / "share" / "seedbed" / "plot_fit.py";
-    if (std::filesystem::exists(installed)) return installed.string();
-  }
-  return SEEDBED_PLOT_SCRIPT;
-}
+std::string PlotScript() { return ScriptPath("plot_fit.py"); }
 
 namespace {
 
@@ -179,46 +162,6 @@ std::string PlotDataJson(const Sweep& sweep, const SweepFit& fit) {
   if (fit.sc_vs_fn0) figures["sc_vs_fn0"] = Fn0Figure(sweep, *fit.sc_vs_fn0, paper);
   json j = {{"input", fit.input}, {"figures", figures}};
   return j.dump(1) + "\n";
-}
-
-int RunProcess(const std::vector<std::string>& argv, std::string& output) {
-  SEEDBED_ASSERT(!argv.empty());
-  int fds[2];
-  if (pipe(fds) != 0) Fail("cannot create a pipe to run ", argv[0], ": ", std::strerror(errno));
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addclose(&actions, fds[0]);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, fds[1], STDERR_FILENO);
-  posix_spawn_file_actions_addclose(&actions, fds[1]);
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  close(fds[1]);
-  if (rc != 0) {
-    close(fds[0]);
-    Fail("cannot run ", argv[0], ": ", std::strerror(rc));
-  }
-  output.clear();
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = read(fds[0], buf, sizeof buf);
-    if (n > 0) {
-      output.append(buf, static_cast<std::size_t>(n));
-    } else if (n == 0 || errno != EINTR) {
-      break;
-    }
-  }
-  close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) Fail("waiting for ", argv[0], ": ", std::strerror(errno));
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
 std::vector<std::string> PlotSweepFit(const Sweep& sweep, const SweepFit& fit,

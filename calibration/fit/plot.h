@@ -1,6 +1,7 @@
 // The PNGs of `seedbed fit --plot DIR`: data, fitted curves (with their 2-standard-error band)
 // and the paper's curves side by side, drawn by scripts/plot_fit.py (matplotlib, Agg backend)
-// run with Debian's interpreter (kPlotPython, /usr/bin/python3 by default).
+// run with Debian's interpreter (PlotPython(), /usr/bin/python3 by default) through the shared
+// child-process helper of core/process.h.
 //
 // PlotSweepFit writes DIR/plot_data.json (every curve evaluated here, so that the script only
 // draws; docs/fit.md describes it), runs the script on it, and returns the PNGs written:
@@ -14,11 +15,12 @@
 
 #include "calibration/fit/sweep.h"
 #include "calibration/fit/sweep_fit.h"
+#include "seedbed/core/process.h"
 
 namespace seedbed::calibration {
 
-// The interpreter and script used by PlotSweepFit.
-std::string PlotPython();
+// The interpreter (core/process.h) and script used by PlotSweepFit.
+using seedbed::PlotPython;
 // The installed copy next to the executable (<prefix>/share/seedbed/plot_fit.py) if present,
 // else the source tree's scripts/plot_fit.py.
 std::string PlotScript();
@@ -33,9 +35,5 @@ struct PlotOptions {
 
 std::vector<std::string> PlotSweepFit(const Sweep& sweep, const SweepFit& fit,
                                       const std::string& out_dir, const PlotOptions& options = {});
-
-// Runs `argv` (argv[0] an absolute path) and returns its exit status; its stdout and stderr
-// are collected into `output`. Error if it cannot be started.
-int RunProcess(const std::vector<std::string>& argv, std::string& output);
 
 }  // namespace seedbed::calibration

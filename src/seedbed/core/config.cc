@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -12,7 +14,23 @@ struct Config::State {
   std::string origin;
   YAML::Node root;
   std::set<std::string> used;  // dotted paths read (maps, sequences and scalars)
+  // With includes: the file every dotted path came from (absent: `origin`).
+  std::map<std::string, std::string> key_origin;
+  std::vector<std::string> included;
+  std::string OriginOfPath(const std::string& path) const;
 };
+
+std::string Config::State::OriginOfPath(const std::string& path) const {
+  if (key_origin.empty()) return origin;
+  std::string p = path;
+  while (true) {
+    auto it = key_origin.find(p);
+    if (it != key_origin.end()) return it->second;
+    const std::size_t dot = p.rfind('.');
+    if (dot == std::string::npos) return origin;
+    p.resize(dot);
+  }
+}
 
 namespace {
 
@@ -99,6 +117,141 @@ void ApplyOverride(YAML::Node root, const std::string& text, const std::string& 
   }
 }
 
+
+// ---- include: --------------------------------------------------------------------------------
+
+using Origins = std::map<std::string, std::string>;
+
+YAML::Node ParseDocument(const std::string& yaml, const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    Fail(origin, ": YAML syntax error at line ", e.mark.line + 1, ", column ", e.mark.column + 1,
+         ": ", e.msg);
+  }
+  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  if (!root.IsMap()) Fail(origin, ": the document must be a mapping of keys to values");
+  return root;
+}
+
+bool IsUnder(const std::string& key, const std::string& path) {
+  return key == path || (key.size() > path.size() && key.compare(0, path.size(), path) == 0 &&
+                         key[path.size()] == '.');
+}
+
+void EraseBelow(Origins& origins, const std::string& path) {
+  for (auto it = origins.begin(); it != origins.end();) {
+    it = IsUnder(it->first, path) ? origins.erase(it) : std::next(it);
+  }
+}
+
+// Records `file` as the origin of every path in `node` below `path`.
+void RecordAll(const YAML::Node& node, const std::string& path, const std::string& file,
+               Origins& origins) {
+  if (!path.empty()) origins[path] = file;
+  if (node.IsMap()) {
+    for (const auto& kv : node) RecordAll(kv.second, Join(path, kv.first.Scalar()), file, origins);
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      RecordAll(node[i], StrCat(path, path.empty() ? "" : ".", i), file, origins);
+    }
+  }
+}
+
+// Merges `over` onto the mapping `base` in place: mappings key by key, any other value replaces
+// the one in `base` whole. The origins of replaced paths become those of `over`.
+void MergeInto(YAML::Node base, Origins& base_origins, const YAML::Node& over,
+               const Origins& over_origins, const std::string& path) {
+  for (const auto& kv : over) {
+    const std::string key = kv.first.Scalar();
+    const std::string sub = Join(path, key);
+    const YAML::Node& const_base = base;
+    YAML::Node existing = const_base[key];
+    if (existing.IsDefined() && existing.IsMap() && kv.second.IsMap()) {
+      MergeInto(existing, base_origins, kv.second, over_origins, sub);
+      continue;
+    }
+    base[key] = YAML::Clone(kv.second);
+    EraseBelow(base_origins, sub);
+    for (const auto& [p, file] : over_origins) {
+      if (IsUnder(p, sub)) base_origins[p] = file;
+    }
+  }
+}
+
+struct Document {
+  YAML::Node node;
+  Origins origins;
+};
+
+// Resolves the top-level `include` of `node` (read from `origin`, whose folder is `dir`):
+// the included files merged in order, then `node` on top. `stack` holds the files being read
+// (for cycles); `included` collects every file read. The origins of `node`'s own keys are
+// recorded only when `record_self` (an included file; the top file is the default origin).
+Document ResolveIncludes(YAML::Node node, const std::string& origin,
+                         const std::filesystem::path& dir, std::vector<std::string>& stack,
+                         std::vector<std::string>& included, bool record_self) {
+  namespace fs = std::filesystem;
+  Document doc;
+  const YAML::Node& const_node = node;
+  const YAML::Node include = const_node["include"];
+  Origins own;
+  if (record_self) RecordAll(node, "", origin, own);
+  if (!include.IsDefined()) {
+    doc.node = node;
+    doc.origins = std::move(own);
+    return doc;
+  }
+  std::vector<std::string> names;
+  if (include.IsScalar()) {
+    names.push_back(include.Scalar());
+  } else if (include.IsSequence()) {
+    for (const auto& item : include) {
+      if (!item.IsScalar()) Fail(origin, ": include: every element must be a file name");
+      names.push_back(item.Scalar());
+    }
+  } else if (!include.IsNull()) {
+    Fail(origin, ": include: must be a file name or a list of file names");
+  }
+  node.remove("include");
+  EraseBelow(own, "include");
+  YAML::Node merged(YAML::NodeType::Map);
+  Origins merged_origins;
+  for (const std::string& name : names) {
+    if (name.empty()) Fail(origin, ": include: empty file name");
+    fs::path path(name);
+    if (path.is_relative()) path = dir / path;
+    path = path.lexically_normal();
+    const std::string shown = path.string();
+    std::error_code ec;
+    const std::string identity = fs::weakly_canonical(path, ec).string();
+    for (std::size_t i = 0; i < stack.size(); ++i) {
+      if (stack[i] != identity) continue;
+      std::string chain;
+      for (std::size_t j = i; j < stack.size(); ++j) chain += stack[j] + " -> ";
+      Fail(origin, ": include: '", name, "' is already being read (include cycle: ", chain,
+           identity, ")");
+    }
+    std::ifstream in(path);
+    if (!in || fs::is_directory(path, ec)) {
+      Fail(origin, ": include: cannot open '", name, "' (looked for ", shown, ")");
+    }
+    std::stringstream text;
+    text << in.rdbuf();
+    YAML::Node sub = ParseDocument(text.str(), shown);
+    included.push_back(shown);
+    stack.push_back(identity);
+    Document d = ResolveIncludes(sub, shown, path.parent_path(), stack, included, true);
+    stack.pop_back();
+    MergeInto(merged, merged_origins, d.node, d.origins, "");
+  }
+  MergeInto(merged, merged_origins, node, own, "");
+  doc.node = merged;
+  doc.origins = std::move(merged_origins);
+  return doc;
+}
+
 }  // namespace
 
 Config::Config(std::shared_ptr<State> state, YAML::Node node, std::string path)
@@ -106,17 +259,26 @@ Config::Config(std::shared_ptr<State> state, YAML::Node node, std::string path)
 
 Config Config::FromString(const std::string& yaml, const std::vector<std::string>& overrides,
                           const std::string& origin) {
+  namespace fs = std::filesystem;
   auto state = std::make_shared<State>();
   state->origin = origin;
-  try {
-    state->root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    Fail(origin, ": YAML syntax error at line ", e.mark.line + 1, ", column ", e.mark.column + 1,
-         ": ", e.msg);
+  YAML::Node root = ParseDocument(yaml, origin);
+  // Includes are relative to the folder of the file the text came from (else the working one).
+  std::error_code ec;
+  const fs::path dir =
+      fs::is_regular_file(origin, ec) ? fs::path(origin).parent_path() : fs::current_path(ec);
+  std::vector<std::string> stack{fs::weakly_canonical(origin, ec).string()};
+  Document doc = ResolveIncludes(root, origin, dir, stack, state->included, false);
+  state->root = doc.node;
+  if (!state->included.empty()) state->key_origin = std::move(doc.origins);
+  for (const auto& o : overrides) {
+    const std::string key = o.substr(0, o.find('='));
+    if (key == "include" || key.rfind("include.", 0) == 0) {
+      Fail("--set '", o, "': includes are read from config files; write `include:` in ", origin);
+    }
+    ApplyOverride(state->root, o, origin);
+    EraseBelow(state->key_origin, key);
   }
-  if (!state->root || state->root.IsNull()) state->root = YAML::Node(YAML::NodeType::Map);
-  if (!state->root.IsMap()) Fail(origin, ": the document must be a mapping of keys to values");
-  for (const auto& o : overrides) ApplyOverride(state->root, o, origin);
   return Config(state, state->root, "");
 }
 
@@ -132,10 +294,16 @@ Config Config::Empty() { return FromString("{}", {}, "<defaults>"); }
 
 const std::string& Config::Origin() const { return state_->origin; }
 
+std::string Config::OriginOf(std::string_view key) const {
+  return state_->OriginOfPath(KeyPath(key));
+}
+
+const std::vector<std::string>& Config::IncludedFiles() const { return state_->included; }
+
 std::string Config::KeyPath(std::string_view key) const { return Join(path_, key); }
 
 void Config::FailAt(std::string_view key, const std::string& what) const {
-  Fail(state_->origin, ": ", KeyPath(key), what.rfind("= ", 0) == 0 ? " " : ": ", what);
+  Fail(OriginOf(key), ": ", KeyPath(key), what.rfind("= ", 0) == 0 ? " " : ": ", what);
 }
 
 YAML::Node Config::Lookup(std::string_view key) const {
@@ -187,8 +355,10 @@ Config Config::ListOrEmpty(std::string_view key) const {
 }
 
 Config Config::Element(std::size_t i) const {
-  if (!node_.IsSequence()) Fail(state_->origin, ": ", path_, ": must be a sequence");
-  if (i >= node_.size()) Fail(state_->origin, ": ", path_, ": index ", i, " out of range");
+  if (!node_.IsSequence()) Fail(state_->OriginOfPath(path_), ": ", path_, ": must be a sequence");
+  if (i >= node_.size()) {
+    Fail(state_->OriginOfPath(path_), ": ", path_, ": index ", i, " out of range");
+  }
   std::string path = StrCat(path_, ".", i);
   state_->used.insert(path);
   const YAML::Node& n = node_;
@@ -254,9 +424,9 @@ T Config::Convert(const YAML::Node& node, const std::string& path) const {
     }
   } catch (const YAML::Exception&) {
     std::string shown = node.IsScalar() ? "'" + node.Scalar() + "'" : "a non-scalar value";
-    Fail(state_->origin, ": ", path, ": expected ", Name<T>::kValue, ", got ", shown);
+    Fail(state_->OriginOfPath(path), ": ", path, ": expected ", Name<T>::kValue, ", got ", shown);
   }
-  CheckFinite(value, state_->origin, path);
+  CheckFinite(value, state_->OriginOfPath(path), path);
   return value;
 }
 
@@ -391,7 +561,7 @@ void Config::CheckAllUsed() const {
             std::size_t d = EditDistance(key, cand);
             if (d < best_d) best_d = d, best = cand;
           }
-          Fail(state_->origin, ": unknown key '", path, "'",
+          Fail(state_->OriginOfPath(path), ": unknown key '", path, "'",
                best.empty() ? std::string()
                             : StrCat(" (did you mean '", Join(item.path, best), "'?)"));
         }

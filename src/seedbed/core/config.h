@@ -9,6 +9,14 @@
 // - Overrides "a.b.c=value" (the CLI's --set) are applied before anything is read; the value is
 //   parsed as YAML, so lists and maps work too. A sequence element is addressed by its index
 //   ("probes.0.x=0.1").
+// - Includes: a top-level `include: [base.yaml, material.yaml]` (or one file name) pulls other
+//   config files in. They are merged in the order listed (a later file wins over an earlier
+//   one), then the including file is merged on top (it wins over everything it includes).
+//   Mappings merge key by key; any other value (a number, a string, a list such as
+//   contact.pairs) replaces the one below it as a whole. Paths are relative to the including
+//   file's folder; included files may include others (a cycle is an error). The `include` key
+//   itself is removed, so Dump() shows the merged document. Overrides apply after the merge.
+//   Messages about a key name the file the key came from (OriginOf).
 //
 // Failures throw seedbed::Error with the file name (when loaded from a file) and the key path.
 #pragma once
@@ -40,8 +48,12 @@ class Config {
   const std::string& Path() const { return path_; }
   // Path of a key below this node, for messages: "roller.speed_mps".
   std::string KeyPath(std::string_view key) const;
-  // File (or origin) the document came from.
+  // File (or origin) the document came from: the top-level file, not an included one.
   const std::string& Origin() const;
+  // File a key below this node came from: the included file that set it, else Origin().
+  std::string OriginOf(std::string_view key) const;
+  // Files pulled in by `include`, in the order they were read (empty without includes).
+  const std::vector<std::string>& IncludedFiles() const;
 
   bool Has(std::string_view key) const;
   bool IsMap() const { return node_.IsMap(); }
