@@ -25,3 +25,7 @@ add_test(NAME contact.InstalledPackageBuildsAndLoadsThePlugin
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/unit/contact/plugin_package_test.cmake)
 set_tests_properties(contact.InstalledPackageBuildsAndLoadsThePlugin PROPERTIES
                      LABELS "unit;package" TIMEOUT 300)
+
+# Tests that run the `seedbed` command (tests/fixtures/run_seedbed.h) need it built first.
+add_dependencies(seedbed_unit_tests seedbed_cli)
+add_dependencies(seedbed_physics_tests seedbed_cli)

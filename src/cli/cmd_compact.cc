@@ -1,10 +1,13 @@
-// seedbed compact CONFIG --bed bed.h5 --speed V --depth H --out pass.h5: one roller pass with
-// penetrometer probes (scenario/compaction.h).
+// seedbed compact CONFIG --bed bed.h5 --speed V --depth H --out pass.h5 [--plot DIR]: one
+// roller pass with penetrometer probes (scenario/compaction.h); --plot draws Figs. 6 and 8
+// (scenario/plots.h).
 #include <cstdio>
 
 #include "seedbed/core/config.h"
 #include "seedbed/core/log.h"
 #include "seedbed/scenario/compaction.h"
+#include "seedbed/scenario/plots.h"
+#include "seedbed/scenario/run_context.h"
 #include "src/cli/commands.h"
 
 namespace seedbed::cli {
@@ -14,6 +17,7 @@ struct CompactArgs {
   ConfigArgs config;
   std::string bed = "out/bed.h5";
   std::string out = "out/pass.h5";
+  std::string plot;
   double speed = 1.0;
   double depth = 40;
   int threads = 0;
@@ -34,6 +38,8 @@ void AddCompactCommand(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--out,-o", args->out, "Output HDF5 file")->capture_default_str();
   sub->add_flag("--resume", args->resume, "Continue an interrupted pass from its checkpoint");
+  sub->add_option("--plot", args->plot,
+                  "Draw Fn(t) with the contact window (Fig. 6) and Fp(t) (Fig. 8) into DIR");
   AddThreadsOption(*sub, args->threads);
   sub->callback([args] {
     ApplyThreads(args->threads);
@@ -42,6 +48,9 @@ void AddCompactCommand(CLI::App& app) {
         scenario::RunCompaction(root, args->bed, args->speed, args->depth, args->out, args->resume);
     std::printf("compact: %s\n", r.Describe().c_str());
     std::printf("output: %s\n", args->out.c_str());
+    if (!args->plot.empty() && !scenario::RunContext::Interrupted()) {
+      for (const auto& png : scenario::PlotPass(args->out, args->plot)) log::Info("wrote ", png);
+    }
   });
 }
 
