@@ -5,6 +5,7 @@
 
 #include "seedbed/core/config.h"
 #include "seedbed/core/error.h"
+#include "seedbed/io/h5.h"
 
 namespace seedbed::experiments {
 
@@ -69,6 +70,22 @@ void ElectricCylinder::Advance(double dt_s, double load_N) {
   const int direction = deeper ? options_.DeeperRodDirection() : -options_.DeeperRodDirection();
   rod_mm_ = std::clamp(rod_mm_ + direction * options_.rod_speed_mmps * run_s, options_.rod_min_mm,
                        options_.rod_max_mm);
+}
+
+void ElectricCylinder::Save(io::Group& group) const {
+  group.SetAttribute("rod_mm", rod_mm_);
+  group.SetAttribute("remaining_s", remaining_s_);
+  group.SetAttribute("stalled", static_cast<std::int64_t>(stalled_));
+}
+
+void ElectricCylinder::Restore(const io::Group& group) {
+  rod_mm_ = group.Attribute<double>("rod_mm");
+  remaining_s_ = group.Attribute<double>("remaining_s");
+  stalled_ = group.Attribute<std::int64_t>("stalled") != 0;
+  if (!(rod_mm_ >= options_.rod_min_mm && rod_mm_ <= options_.rod_max_mm)) {
+    Fail(group.FileName(), ": ", group.Path(), ": rod position ", rod_mm_,
+         " mm outside the configured limits");
+  }
 }
 
 }  // namespace seedbed::experiments

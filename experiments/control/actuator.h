@@ -17,6 +17,9 @@
 namespace seedbed {
 class Config;
 }
+namespace seedbed::io {
+class Group;
+}
 
 namespace seedbed::experiments {
 
@@ -61,6 +64,9 @@ class ElectricCylinder {
   bool Stalled() const { return stalled_; }
   bool AtLimit() const;
   const CylinderOptions& Options() const { return options_; }
+  // Checkpoints: rod position, remaining drive and stall flag.
+  void Save(io::Group& group) const;
+  void Restore(const io::Group& group);
 
  private:
   CylinderOptions options_;

@@ -12,12 +12,18 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "experiments/control/actuator.h"
 #include "experiments/control/controller.h"
 #include "experiments/control/plant.h"
+
+namespace seedbed {
+class Progress;
+}
 
 namespace seedbed::experiments {
 
@@ -89,6 +95,53 @@ struct RunResult {
 // Runs the loop. The controller's sample period is the loop's; the plant gets the run seed.
 RunResult RunClosedLoop(const RunOptions& options, Controller& controller,
                         ElectricCylinder& cylinder, Plant& plant);
+
+// The same loop one sample at a time, so that a run can be stopped, checkpointed and resumed
+// (SPEC section 6): RunClosedLoop is Start(), Step() until Done(), Finish(). A checkpoint holds
+// the plant's state (Plant::WriteCheckpoint), and in /extra/control/loop the sample count, the
+// series so far, the controller's state (e and ec history, the C0 window and the phase of the
+// statistical period) and the cylinder's; Resume() in a new process continues to the bit.
+class ClosedLoop {
+ public:
+  // Throws seedbed::Error for bad options (speed, track, readings). The objects must outlive
+  // the loop.
+  ClosedLoop(const RunOptions& options, Controller& controller, ElectricCylinder& cylinder,
+             Plant& plant);
+  ~ClosedLoop();
+
+  void Start();
+  // Instead of Start: continues from a checkpoint written by WriteCheckpoint for the same run.
+  void Resume(const std::string& path);
+  bool Done() const { return k_ >= n_; }
+  // One sample (precondition: started and not Done).
+  void Step();
+  std::size_t SamplesDone() const { return k_; }
+  std::size_t TotalSamples() const { return n_; }
+  double SamplePeriod_s() const { return dt_; }
+  // Writes a checkpoint through the plant (Error if it cannot be checkpointed); `extra`, if
+  // given, adds to the group /extra/control.
+  void WriteCheckpoint(const std::string& path,
+                       const std::function<void(io::Group&)>& extra = {}) const;
+  // Probes the plant and computes the metrics (precondition: Done).
+  RunResult Finish();
+
+ private:
+  RunOptions options_;
+  Controller& controller_;
+  ElectricCylinder& cylinder_;
+  Plant& plant_;
+  double dt_ = 0;
+  std::size_t n_ = 0, k_ = 0;
+  bool started_ = false;
+  double height_before_ = 0, rod_before_ = 0;
+  RunResult result_;
+  std::unique_ptr<Progress> progress_;
+  PlantSetup Setup() const;
+};
+
+// The series in a group (one dataset per column) and back; Read checks the column lengths.
+void WriteSeries(io::Group& group, const TimeSeries& series);
+TimeSeries ReadSeries(const io::Group& group);
 
 // Metrics of a finished series and readings (exposed for tests).
 Metrics ComputeMetrics(const RunOptions& options, const TimeSeries& series,

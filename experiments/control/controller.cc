@@ -3,6 +3,7 @@
 #include "experiments/control/fuzzy_controller.h"
 #include "experiments/control/pid_controller.h"
 #include "seedbed/core/config.h"
+#include "seedbed/io/h5.h"
 
 namespace seedbed::experiments {
 
@@ -18,6 +19,26 @@ ControlOutput ConstantPositionController::Update(const ControlInput& input) {
   previous_e_ = out.e_N;
   have_previous_ = true;
   return out;
+}
+
+void CheckControllerState(const io::Group& group, const std::string& name) {
+  const auto stored = group.Attribute<std::string>("controller");
+  if (stored != name) {
+    Fail(group.FileName(), ": ", group.Path(), ": state of a '", stored,
+         "' controller, the config has '", name, "'");
+  }
+}
+
+void ConstantPositionController::Save(io::Group& group) const {
+  group.SetAttribute("controller", Name());
+  group.SetAttribute("previous_e_N", previous_e_);
+  group.SetAttribute("have_previous", static_cast<std::int64_t>(have_previous_));
+}
+
+void ConstantPositionController::Restore(const io::Group& group) {
+  CheckControllerState(group, Name());
+  previous_e_ = group.Attribute<double>("previous_e_N");
+  have_previous_ = group.Attribute<std::int64_t>("have_previous") != 0;
 }
 
 std::unique_ptr<Controller> MakeController(const Config& node) {

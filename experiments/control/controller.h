@@ -15,6 +15,9 @@
 namespace seedbed {
 class Config;
 }
+namespace seedbed::io {
+class Group;
+}
 
 namespace seedbed::experiments {
 
@@ -51,6 +54,11 @@ class Controller {
   // One sample. The first call after construction or Reset has no previous error: ec = 0.
   virtual ControlOutput Update(const ControlInput& input) = 0;
   virtual void Reset() = 0;
+  // Checkpoints: the state that Update carries from sample to sample (previous error, windows,
+  // integrals), written into and read back from `group`, so that a resumed run continues to the
+  // bit. Restore throws seedbed::Error if the group holds another controller's state.
+  virtual void Save(io::Group& group) const = 0;
+  virtual void Restore(const io::Group& group) = 0;
 };
 
 // Never moves the rod: the paper's constant-position (constant compaction depth) method. It still
@@ -62,6 +70,8 @@ class ConstantPositionController final : public Controller {
   double SamplePeriod_s() const override { return dt_; }
   ControlOutput Update(const ControlInput& input) override;
   void Reset() override { have_previous_ = false; }
+  void Save(io::Group& group) const override;
+  void Restore(const io::Group& group) override;
 
  private:
   double dt_;
@@ -73,5 +83,8 @@ class ConstantPositionController final : public Controller {
 //   type: fuzzy | pid | constant, sample_period_s, and the `fuzzy:` or `pid:` options.
 // Unknown types and bad values throw seedbed::Error naming the key.
 std::unique_ptr<Controller> MakeController(const Config& node);
+
+// Throws seedbed::Error unless `group` holds the state of a controller called `name`.
+void CheckControllerState(const io::Group& group, const std::string& name);
 
 }  // namespace seedbed::experiments

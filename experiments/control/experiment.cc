@@ -2,9 +2,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
+#include <filesystem>
 #include <set>
 
 #include "seedbed/core/error.h"
+#include "seedbed/core/log.h"
+#include "seedbed/io/h5.h"
 
 namespace seedbed::experiments {
 
@@ -127,6 +131,130 @@ std::vector<Config> ExpandRuns(const Config& root) {
   }
   root.MarkUsed();
   return out;
+}
+
+namespace {
+
+void WriteFinishedRun(io::Group& g, const ExperimentResult& run) {
+  const RunResult& r = run.result;
+  g.SetAttribute("name", r.options.name);
+  g.WriteString("resolved_config", run.resolved_config);
+  io::Group series = g.CreateGroup("series");
+  WriteSeries(series, r.series);
+  g.WriteVector("reading_position_m", r.reading_position_m);
+  g.WriteVector("reading_sc_kPa", r.reading_sc_kPa);
+  std::vector<std::string> keys, values;
+  for (const auto& [k, v] : r.plant_info) keys.push_back(k), values.push_back(v);
+  if (!keys.empty()) {
+    g.WriteStrings("plant_info_keys", keys);
+    g.WriteStrings("plant_info_values", values);
+  }
+}
+
+ExperimentResult ReadFinishedRun(const io::Group& g, const Config& config,
+                                 const PlantRegistry& plants) {
+  Experiment ex = BuildExperiment(config, plants);
+  ExperimentResult out;
+  RunResult& r = out.result;
+  if (g.Attribute<std::string>("name") != ex.run.name) {
+    Fail(g.FileName(), ": finished run '", g.Attribute<std::string>("name"),
+         "' is not the config's run '", ex.run.name, "'");
+  }
+  r.options = ex.run;
+  r.controller = ex.controller->Name();
+  r.plant = ex.plant->Name();
+  r.sample_period_s = ex.controller->SamplePeriod_s();
+  r.series = ReadSeries(g.OpenGroup("series"));
+  r.reading_position_m = g.ReadVector<double>("reading_position_m");
+  r.reading_sc_kPa = g.ReadVector<double>("reading_sc_kPa", r.reading_position_m.size());
+  if (g.Exists("plant_info_keys")) {
+    const auto keys = g.ReadStrings("plant_info_keys");
+    const auto values = g.ReadStrings("plant_info_values");
+    if (keys.size() != values.size()) Fail(g.FileName(), ": ", g.Path(), ": plant facts differ");
+    for (std::size_t i = 0; i < keys.size(); ++i) r.plant_info.emplace_back(keys[i], values[i]);
+  }
+  r.metrics = ComputeMetrics(r.options, r.series, r.reading_sc_kPa, r.sample_period_s);
+  out.resolved_config = g.ReadString("resolved_config");
+  return out;
+}
+
+}  // namespace
+
+ExperimentsOutcome RunExperiments(const Config& root, const CheckpointOptions& checkpoint,
+                                  const PlantRegistry& plants, bool progress) {
+  const std::string document = root.Dump();
+  const std::vector<Config> configs = ExpandRuns(root);
+  ExperimentsOutcome outcome;
+  std::size_t first = 0;
+  const bool resume = checkpoint.resume && !checkpoint.path.empty() &&
+                      std::filesystem::exists(checkpoint.path);
+  if (resume) {
+    io::H5File f = io::H5File::OpenRead(checkpoint.path);
+    if (!f.Exists("extra/control/loop")) {
+      Fail(checkpoint.path, ": not a checkpoint of 'seedbed control'");
+    }
+    const io::Group control = f.OpenGroup("extra/control");
+    if (control.ReadString("document") != document) {
+      Fail(checkpoint.path,
+           ": was written for another config (the document or its --set overrides differ); "
+           "remove it or run without --resume");
+    }
+    first = static_cast<std::size_t>(control.Attribute<std::int64_t>("run_index"));
+    if (first >= configs.size()) Fail(checkpoint.path, ": run index out of range");
+    for (std::size_t i = 0; i < first; ++i) {
+      outcome.runs.push_back(
+          ReadFinishedRun(control.OpenGroup(StrCat("finished/", i)), configs[i], plants));
+    }
+    log::Info("resuming from ", checkpoint.path, " (run ", first + 1, " of ", configs.size(),
+              ")");
+  }
+  for (std::size_t i = first; i < configs.size(); ++i) {
+    const Config& config = configs[i];
+    Experiment ex = BuildExperiment(config, plants);
+    ex.run.progress = progress;
+    ElectricCylinder cylinder(ex.cylinder, ex.run.initial_rod_mm);
+    ClosedLoop loop(ex.run, *ex.controller, cylinder, *ex.plant);
+    if (resume && i == first) {
+      loop.Resume(checkpoint.path);
+    } else {
+      loop.Start();
+    }
+    const double dt = loop.SamplePeriod_s();
+    auto write = [&] {
+      loop.WriteCheckpoint(checkpoint.path, [&](io::Group& control) {
+        control.WriteString("document", document);
+        control.SetAttribute("run_index", static_cast<std::int64_t>(i));
+        for (std::size_t j = 0; j < outcome.runs.size(); ++j) {
+          io::Group g = control.CreateGroup(StrCat("finished/", j));
+          WriteFinishedRun(g, outcome.runs[j]);
+        }
+      });
+    };
+    while (!loop.Done()) {
+      loop.Step();
+      const std::size_t k = loop.SamplesDone();
+      if (checkpoint.path.empty() || loop.Done()) continue;
+      if (checkpoint.stop && checkpoint.stop(i, k)) {
+        write();
+        log::Info("control: stopped in run '", ex.run.name, "' after ", k, " of ",
+                  loop.TotalSamples(), " samples; checkpoint ", checkpoint.path,
+                  " (continue with --resume)");
+        return outcome;
+      }
+      if (checkpoint.interval_s > 0 &&
+          std::floor(static_cast<double>(k) * dt / checkpoint.interval_s) >
+              std::floor(static_cast<double>(k - 1) * dt / checkpoint.interval_s)) {
+        write();
+      }
+    }
+    ExperimentResult r;
+    r.result = loop.Finish();
+    r.resolved_config = config.Dump();
+    outcome.runs.push_back(std::move(r));
+  }
+  if (!checkpoint.path.empty()) std::filesystem::remove(checkpoint.path);
+  outcome.completed = true;
+  return outcome;
 }
 
 }  // namespace seedbed::experiments

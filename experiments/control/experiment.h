@@ -13,6 +13,8 @@
 // run needs its own run.name. Unknown keys are errors in every run.
 #pragma once
 
+#include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,5 +49,28 @@ ExperimentResult RunExperiment(const Config& config, const PlantRegistry& plants
 
 // The run configs a document describes: itself, or one per element of `runs:`.
 std::vector<Config> ExpandRuns(const Config& root);
+
+// Checkpoints of a document's runs (SPEC section 6).
+struct CheckpointOptions {
+  std::string path;      // checkpoint file; empty: no checkpoints
+  bool resume = false;   // continue from `path` if it exists (else start afresh)
+  double interval_s = 0;  // also write one every interval_s of run time (0: only when stopped)
+  // Polled after every sample with (run index, samples done in that run): true writes a
+  // checkpoint and stops. Empty: never stops.
+  std::function<bool(std::size_t, std::size_t)> stop;
+};
+
+struct ExperimentsOutcome {
+  std::vector<ExperimentResult> runs;  // the finished runs, in the document's order
+  bool completed = false;              // false: stopped; the checkpoint holds the rest
+};
+
+// Runs every run of `root` (ExpandRuns) with checkpoints. The checkpoint holds the document,
+// the finished runs' series, readings and plant facts, and the run in progress (plant, loop,
+// controller, cylinder); resuming checks that the document is the same and continues to the
+// bit. The checkpoint is removed when every run has finished.
+ExperimentsOutcome RunExperiments(const Config& root, const CheckpointOptions& checkpoint,
+                                  const PlantRegistry& plants = BuiltinPlants(),
+                                  bool progress = false);
 
 }  // namespace seedbed::experiments

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "seedbed/core/config.h"
+#include "seedbed/io/h5.h"
 
 namespace seedbed::experiments {
 
@@ -28,6 +29,21 @@ void FuzzyController::Reset() {
   statistics_.Reset();
   have_previous_ = false;
   previous_e_ = 0;
+}
+
+void FuzzyController::Save(io::Group& group) const {
+  group.SetAttribute("controller", Name());
+  group.SetAttribute("previous_e_N", previous_e_);
+  group.SetAttribute("have_previous", static_cast<std::int64_t>(have_previous_));
+  io::Group s = group.CreateGroup("statistics");
+  statistics_.Save(s);
+}
+
+void FuzzyController::Restore(const io::Group& group) {
+  CheckControllerState(group, Name());
+  previous_e_ = group.Attribute<double>("previous_e_N");
+  have_previous_ = group.Attribute<std::int64_t>("have_previous") != 0;
+  statistics_.Restore(group.OpenGroup("statistics"));
 }
 
 ControlOutput FuzzyController::Update(const ControlInput& input) {

@@ -36,6 +36,8 @@ class FuzzyController final : public Controller {
   double SamplePeriod_s() const override { return options_.sample_period_s; }
   ControlOutput Update(const ControlInput& input) override;
   void Reset() override;
+  void Save(io::Group& group) const override;
+  void Restore(const io::Group& group) override;
 
   const FuzzyOptions& Options() const { return options_; }
   const FuzzyInference& Inference() const { return inference_; }

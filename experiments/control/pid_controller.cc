@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "seedbed/core/config.h"
+#include "seedbed/io/h5.h"
 
 namespace seedbed::experiments {
 
@@ -57,6 +58,22 @@ ControlOutput PidController::Update(const ControlInput& input) {
   out.output = u;
   out.drive_s = u * dt;
   return out;
+}
+
+void PidController::Save(io::Group& group) const {
+  group.SetAttribute("controller", Name());
+  group.SetAttribute("integral", integral_);
+  group.SetAttribute("derivative", derivative_);
+  group.SetAttribute("previous_e_N", previous_e_);
+  group.SetAttribute("have_previous", static_cast<std::int64_t>(have_previous_));
+}
+
+void PidController::Restore(const io::Group& group) {
+  CheckControllerState(group, Name());
+  integral_ = group.Attribute<double>("integral");
+  derivative_ = group.Attribute<double>("derivative");
+  previous_e_ = group.Attribute<double>("previous_e_N");
+  have_previous_ = group.Attribute<std::int64_t>("have_previous") != 0;
 }
 
 }  // namespace seedbed::experiments

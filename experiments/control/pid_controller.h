@@ -30,6 +30,8 @@ class PidController final : public Controller {
   double SamplePeriod_s() const override { return options_.sample_period_s; }
   ControlOutput Update(const ControlInput& input) override;
   void Reset() override;
+  void Save(io::Group& group) const override;
+  void Restore(const io::Group& group) override;
 
  private:
   PidOptions options_;

@@ -28,6 +28,15 @@ std::unique_ptr<Plant> PlantRegistry::Make(const Config& plant_node) const {
   return it->second(plant_node.ChildOrEmpty(type));
 }
 
+void Plant::WriteCheckpoint(const std::string& /*path*/,
+                            const std::function<void(io::Group&)>& /*extra*/) const {
+  Fail("plant '", Name(), "' cannot write checkpoints");
+}
+
+void Plant::Resume(const PlantSetup& /*setup*/, const std::string& path) {
+  Fail("plant '", Name(), "' cannot resume from a checkpoint (", path, ")");
+}
+
 const PlantRegistry& BuiltinPlants() {
   static const PlantRegistry registry = [] {
     PlantRegistry r;

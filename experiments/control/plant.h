@@ -10,7 +10,11 @@
 //      height from `from` to `to`; the call returns the measured force at the end of the
 //      interval, time t_k = k dt. `from` of call k equals `to` of call k - 1 (the first `from` is
 //      setup.initial_roller_height_mm).
-//   3. Compactness_kPa(positions) once, after the last Advance.
+//   3. Compactness_kPa(positions) once, after the last Advance, with the positions given in
+//      setup.reading_positions_m (a plant that measures during the run places its probes there).
+//   Checkpoints (SPEC section 6): between two Advance calls the loop may ask a plant that
+//   CanCheckpoint() to WriteCheckpoint(path, extra); a later process calls Resume(setup, path)
+//   instead of Start and continues with the next Advance, to the bit.
 //
 // Heights: the roller-bottom height above the nominal soil surface [mm], positive up; -height is
 // the nominal compaction depth h of SPEC section 4. "Nominal soil surface" is the undisturbed
@@ -47,6 +51,9 @@
 namespace seedbed {
 class Config;
 }
+namespace seedbed::io {
+class Group;
+}
 
 namespace seedbed::experiments {
 
@@ -56,6 +63,8 @@ struct PlantSetup {
   double sample_period_s = 0.025;         // dt between Advance calls [s], > 0
   double initial_roller_height_mm = 0.0;  // roller-bottom height at t = 0 [mm]
   std::uint64_t seed = 1;                 // run seed
+  // Where Compactness_kPa will be asked for SC after the pass [m from the start of the track].
+  std::vector<double> reading_positions_m;
 };
 
 struct PlantSample {
@@ -78,6 +87,17 @@ class Plant {
   virtual std::vector<double> Compactness_kPa(const std::vector<double>& positions_m) = 0;
   // Facts worth storing with the run (bed file, particle count, fitted surface...), as text.
   virtual std::vector<std::pair<std::string, std::string>> Info() const { return {}; }
+
+  // Checkpoints. WriteCheckpoint writes one HDF5 file at `path` atomically (an earlier file
+  // survives a failure): the plant's state, and whatever `extra` writes into the file's group
+  // /extra (the loop keeps its own state in /extra/control; the plant must not use that name).
+  // Resume restores a plant that has not been started from such a file and continues after
+  // the last Advance before it was written; `setup` must be the one given to Start. The
+  // defaults throw seedbed::Error: the plant cannot be checkpointed.
+  virtual bool CanCheckpoint() const { return false; }
+  virtual void WriteCheckpoint(const std::string& path,
+                               const std::function<void(io::Group&)>& extra) const;
+  virtual void Resume(const PlantSetup& setup, const std::string& path);
 };
 
 using PlantFactory = std::function<std::unique_ptr<Plant>(const Config& node)>;

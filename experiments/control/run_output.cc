@@ -34,30 +34,6 @@ void WriteMetrics(io::Group& g, const Metrics& m) {
   g.SetAttribute("moves", m.moves);
 }
 
-void WriteSeries(io::Group& g, const TimeSeries& s) {
-  const io::DatasetOptions gz{4};
-  auto put = [&](const char* name, const std::vector<double>& v) { g.WriteVector(name, v, gz); };
-  put("time_s", s.time_s);
-  put("travel_m", s.travel_m);
-  put("force_N", s.force_N);
-  put("setpoint_N", s.setpoint_N);
-  put("e_N", s.e_N);
-  put("ec_N", s.ec_N);
-  put("e_norm", s.e_norm);
-  put("ec_norm", s.ec_norm);
-  put("output", s.output);
-  g.WriteVector("label", s.label, gz);
-  put("weight_s", s.weight_s);
-  put("c0_s", s.c0_s);
-  put("drive_cmd_s", s.drive_cmd_s);
-  put("rod_mm", s.rod_mm);
-  g.WriteVector("moving", s.moving, gz);
-  put("roller_height_mm", s.roller_height_mm);
-  put("depth_mm", s.depth_mm);
-  put("true_force_N", s.true_force_N);
-  put("compactness_kPa", s.compactness_kPa);
-}
-
 std::string FindPlotScript() {
   namespace fs = std::filesystem;
   if (const char* env = std::getenv("SEEDBED_PLOT_SCRIPT")) return env;

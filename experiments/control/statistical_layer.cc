@@ -5,6 +5,7 @@
 
 #include "seedbed/core/config.h"
 #include "seedbed/core/error.h"
+#include "seedbed/io/h5.h"
 
 namespace seedbed::experiments {
 
@@ -85,6 +86,33 @@ void StatisticalLayer::Reset() {
   last_move_ = 0;
   moved_ = false;
   c0_ = 0;
+}
+
+void StatisticalLayer::Save(io::Group& group) const {
+  group.WriteVector("window_s", window_);
+  group.SetAttribute("next", static_cast<std::int64_t>(next_));
+  group.SetAttribute("samples", samples_);
+  group.SetAttribute("last_move", last_move_);
+  group.SetAttribute("moved", static_cast<std::int64_t>(moved_));
+  group.SetAttribute("c0_s", c0_);
+}
+
+void StatisticalLayer::Restore(const io::Group& group) {
+  std::vector<double> window = group.ReadVector<double>("window_s");
+  if (window.size() != window_.size()) {
+    Fail(group.FileName(), ": ", group.Path(), ": C0 window of ", window.size(),
+         " samples, the config gives M = ", window_.size());
+  }
+  const auto next = group.Attribute<std::int64_t>("next");
+  if (next < 0 || next >= static_cast<std::int64_t>(window.size())) {
+    Fail(group.FileName(), ": ", group.Path(), ": window position ", next, " out of range");
+  }
+  window_ = std::move(window);
+  next_ = static_cast<std::size_t>(next);
+  samples_ = group.Attribute<std::int64_t>("samples");
+  last_move_ = group.Attribute<std::int64_t>("last_move");
+  moved_ = group.Attribute<std::int64_t>("moved") != 0;
+  c0_ = group.Attribute<double>("c0_s");
 }
 
 StatisticalLayer::Step StatisticalLayer::Push(Label label) {

@@ -27,6 +27,9 @@
 namespace seedbed {
 class Config;
 }
+namespace seedbed::io {
+class Group;
+}
 
 namespace seedbed::experiments {
 
@@ -72,6 +75,10 @@ class StatisticalLayer {
   // One sample's label.
   Step Push(Label label);
   void Reset();
+  // Checkpoints: the weight window, its position, the sample count (the phase within dT) and
+  // the last move. Restore throws seedbed::Error if the window length differs (another M).
+  void Save(io::Group& group) const;
+  void Restore(const io::Group& group);
 
   double C0() const { return c0_; }
   const StatisticsOptions& Options() const { return options_; }

@@ -6,6 +6,7 @@
 
 #include "seedbed/core/config.h"
 #include "seedbed/core/error.h"
+#include "seedbed/io/h5.h"
 
 namespace seedbed::experiments {
 
@@ -185,6 +186,45 @@ std::vector<std::pair<std::string, std::string>> SurrogatePlant::Info() const {
   return {{"surface", source_},
           {"equivalent_speed_mps", StrCat(EquivalentSpeed_mps())},
           {"slope_changes", StrCat(slope_.ChangePositions().size())}};
+}
+
+void SurrogatePlant::WriteCheckpoint(const std::string& path,
+                                     const std::function<void(io::Group&)>& extra) const {
+  SEEDBED_ASSERT(started_);
+  io::WriteH5Atomically(path, [&](io::H5File& f) {
+    io::Group root = f.CreateGroup("extra");
+    io::Group g = root.CreateGroup("plant");
+    g.SetAttribute("plant", Name());
+    g.SetAttribute("k", k_);
+    g.SetAttribute("force_N", force_);
+    g.SetAttribute("speed_mps", setup_.speed_mps);
+    g.SetAttribute("sample_period_s", setup_.sample_period_s);
+    g.SetAttribute("seed", static_cast<std::int64_t>(setup_.seed));
+    g.WriteVector("profile_x_m", profile_x_);
+    g.WriteVector("profile_sc_kPa", profile_sc_);
+    if (extra) extra(root);
+  });
+}
+
+void SurrogatePlant::Resume(const PlantSetup& setup, const std::string& path) {
+  Start(setup);
+  io::H5File f = io::H5File::OpenRead(path);
+  if (!f.Exists("extra/plant") ||
+      f.OpenGroup("extra/plant").Attribute<std::string>("plant") != Name()) {
+    Fail(path, ": not a checkpoint of the surrogate plant");
+  }
+  const io::Group g = f.OpenGroup("extra/plant");
+  if (g.Attribute<double>("speed_mps") != setup.speed_mps ||
+      g.Attribute<double>("sample_period_s") != setup.sample_period_s ||
+      g.Attribute<std::int64_t>("seed") != static_cast<std::int64_t>(setup.seed)) {
+    Fail(path, ": written for another speed, sample period or seed");
+  }
+  k_ = g.Attribute<std::int64_t>("k");
+  force_ = g.Attribute<double>("force_N");
+  profile_x_ = g.ReadVector<double>("profile_x_m");
+  profile_sc_ = g.ReadVector<double>("profile_sc_kPa", profile_x_.size());
+  // One sensor draw per sample so far.
+  for (std::int64_t i = 0; i < k_; ++i) sensor_rng_->Normal();
 }
 
 std::unique_ptr<Plant> MakeSurrogatePlant(const Config& node) {

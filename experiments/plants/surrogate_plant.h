@@ -75,6 +75,12 @@ class SurrogatePlant final : public Plant {
   PlantSample Advance(double height_from_mm, double height_to_mm) override;
   std::vector<double> Compactness_kPa(const std::vector<double>& positions_m) override;
   std::vector<std::pair<std::string, std::string>> Info() const override;
+  // Checkpoints: the sample count, the lagged force and the compactness profile so far; the
+  // random profiles are rebuilt from the seed and the sensor stream is replayed.
+  bool CanCheckpoint() const override { return true; }
+  void WriteCheckpoint(const std::string& path,
+                       const std::function<void(io::Group&)>& extra) const override;
+  void Resume(const PlantSetup& setup, const std::string& path) override;
 
   // The noise-free static model at a position for a given roller height (used by tests and by
   // the Table 2 fit's checks).

@@ -1,6 +1,10 @@
 // seedbed control: closed-loop compaction control experiments (docs/control.md).
 //   seedbed control CONFIG --out run.h5 [--plot DIR]     one run, or every run of `runs:`
 //   seedbed control --table2 CONFIG --out DIR            the paper's Table 2 (fit + predictions)
+// Ctrl-C (SIGINT, SIGTERM) stops a run at the next sample and writes the checkpoint
+// <out without .h5>.checkpoint.h5; `--resume` continues from it.
+#include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -25,7 +29,17 @@ struct ControlArgs {
   std::string out;
   std::string plot;
   bool table2 = false;
+  bool resume = false;
+  double checkpoint_interval_s = 0;
 };
+
+std::atomic<bool> g_stop{false};
+void OnControlStop(int) { g_stop = true; }
+
+std::string CheckpointPath(const std::string& out) {
+  const bool h5 = out.size() > 3 && out.substr(out.size() - 3) == ".h5";
+  return (h5 ? out.substr(0, out.size() - 3) : out) + ".checkpoint.h5";
+}
 
 void WriteText(const std::string& path, const std::string& text) {
   io::WriteFileAtomically(path, [&](const std::string& temp) {
@@ -61,10 +75,25 @@ void RunTable2Command(const ControlArgs& args) {
 void RunControlCommand(const ControlArgs& args) {
   Config root = Config::LoadFile(args.config.path, args.config.overrides);
   const std::string document = root.Dump();
+  experiments::CheckpointOptions checkpoint;
+  checkpoint.path = CheckpointPath(args.out);
+  checkpoint.resume = args.resume;
+  checkpoint.interval_s = args.checkpoint_interval_s;
+  checkpoint.stop = [](std::size_t, std::size_t) { return g_stop.load(); };
+  std::signal(SIGINT, OnControlStop);
+  std::signal(SIGTERM, OnControlStop);
+  experiments::ExperimentsOutcome outcome =
+      experiments::RunExperiments(root, checkpoint, experiments::BuiltinPlants(), true);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (!outcome.completed) {
+    log::Info("control: stopped; ", args.out, " is not written (continue with --resume)");
+    return;
+  }
   std::vector<experiments::NamedRun> runs;
-  for (const Config& c : experiments::ExpandRuns(root)) {
+  for (auto& run : outcome.runs) {
     experiments::NamedRun named;
-    named.run = experiments::RunExperiment(c, experiments::BuiltinPlants(), /*progress=*/true);
+    named.run = std::move(run);
     if (named.run.result.controller == "fuzzy") {
       // Rebuild the options from the resolved config for the export.
       Config resolved = Config::FromString(named.run.resolved_config);
@@ -107,9 +136,16 @@ void AddControlCommand(CLI::App& app) {
   sub->add_option("--plot", args->plot, "Also draw the Fig. 12 panels and per-run plots into DIR");
   sub->add_flag("--table2", args->table2,
                 "Reproduce the paper's Table 2: fit the constant-depth rows, predict the rest");
+  sub->add_flag("--resume", args->resume,
+                "Continue from the checkpoint <out without .h5>.checkpoint.h5 if there is one");
+  sub->add_option("--checkpoint-interval", args->checkpoint_interval_s,
+                  "Also write the checkpoint every S seconds of run time (default: only when "
+                  "stopped by Ctrl-C)")
+      ->check(CLI::NonNegativeNumber);
   sub->callback([args] {
     if (args->table2) {
       if (!args->plot.empty()) Fail("--plot is not used with --table2");
+      if (args->resume) Fail("--resume is not used with --table2");
       RunTable2Command(*args);
     } else {
       RunControlCommand(*args);
