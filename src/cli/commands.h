@@ -26,6 +26,8 @@ void AddFitCommand(CLI::App& app);
 void AddRunCommand(CLI::App& app);
 void AddBedCommand(CLI::App& app);
 void AddCompactCommand(CLI::App& app);
+void AddCalibrateCommand(CLI::App& app);
+void AddSweepCommand(CLI::App& app);
 
 void AddContactCommand(CLI::App& app);
 

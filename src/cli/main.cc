@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
   seedbed::cli::AddRunCommand(app);
   seedbed::cli::AddBedCommand(app);
   seedbed::cli::AddCompactCommand(app);
+  seedbed::cli::AddCalibrateCommand(app);
+  seedbed::cli::AddSweepCommand(app);
   seedbed::cli::AddContactCommand(app);
   app.parse_complete_callback([&] {
     using seedbed::log::Level;
