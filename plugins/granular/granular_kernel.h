@@ -183,6 +183,49 @@ ContactOutput<T> EvaluateGranular(const GranularParams<T>& p, const State& c, T*
   return out;
 }
 
+// Elastic energy [J] stored in one contact after its evaluation this step: the normal spring
+// integrated along its unloading path down to zero force (Hertz: 2/5 f delta; linear:
+// k delta^2 / 2; EEPA: the k2 line from the zero-force overlap s_z, s_z^n = dp^n - f0 / k2, up to
+// delta) plus the tangential spring |f_ts|^2 / (2 k_t).
+template <NormalLaw N, class State>
+double StoredEnergyGranular(const GranularParams<double>& p, const State& c) {
+  const double delta = c.overlap;
+  if (!(delta > 0)) return 0;
+  const double* history = c.history;
+  double energy = 0;
+  [[maybe_unused]] double k1 = 0;
+  if constexpr (N == NormalLaw::kHertz) {
+    energy = 0.4 * HertzNormalForce(p.youngs_eff, c.r_eff, delta) * delta;
+  } else if constexpr (N == NormalLaw::kLinear) {
+    energy = 0.5 * p.normal_stiffness * delta * delta;
+  } else {
+    const auto& e = p.eepa;
+    k1 = EepaK1(e, c.r_eff);
+    const double k2 = k1 * e.inv_one_minus_lambda;
+    const double n = e.n.value;
+    const double dp_n = history[1];
+    const double sz_n = std::max(0.0, dp_n - e.pull_off_force / k2);
+    const double sz = std::pow(sz_n, 1 / n);
+    energy = (e.pull_off_force - k2 * dp_n) * (delta - sz) +
+             k2 * (std::pow(delta, n + 1) - sz * sz_n) / (n + 1);
+  }
+  double k_t = 0;
+  if (p.tangential == TangentialLaw::kMindlin) {
+    k_t = MindlinTangentialStiffness(p.shear_eff, c.r_eff, delta);
+  } else if (p.tangential == TangentialLaw::kLinear) {
+    k_t = p.tangential_stiffness;
+  } else if constexpr (N == NormalLaw::kEepa) {
+    if (p.tangential == TangentialLaw::kEepa) {
+      k_t = EepaTangentialStiffness(p.eepa, k1, delta, p.tangential_stiffness_multiplier);
+    }
+  }
+  if (k_t > 0) {
+    const double* spring = history + p.normal_history;
+    energy += (spring[0] * spring[0] + spring[1] * spring[1] + spring[2] * spring[2]) / (2 * k_t);
+  }
+  return energy;
+}
+
 // The same with the normal law chosen at run time (tests, Jet evaluation).
 template <class T, class State>
 ContactOutput<T> EvaluateGranular(const GranularParams<T>& p, const State& c, T* history) {

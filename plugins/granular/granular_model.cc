@@ -107,6 +107,24 @@ double GranularModel::ContactDuration(double r_eff, double m_eff, double speed) 
   return kernel::EepaImpactDuration(params_.eepa, r_eff, m_eff, speed);
 }
 
+double GranularModel::StoredEnergy(std::span<const ContactState> contacts) const {
+  double sum = 0;
+  for (const ContactState& c : contacts) {
+    switch (params_.normal) {
+      case NormalLaw::kHertz:
+        sum += kernel::StoredEnergyGranular<NormalLaw::kHertz>(params_, c);
+        break;
+      case NormalLaw::kLinear:
+        sum += kernel::StoredEnergyGranular<NormalLaw::kLinear>(params_, c);
+        break;
+      case NormalLaw::kEepa:
+        sum += kernel::StoredEnergyGranular<NormalLaw::kEepa>(params_, c);
+        break;
+    }
+  }
+  return sum;
+}
+
 std::span<const std::string_view> GranularModel::BranchNames() const {
   if (params_.normal == NormalLaw::kEepa) return kEepaBranches;
   return {};

@@ -34,6 +34,7 @@ class GranularModel final : public ContactModel {
                 std::span<ContactResult> results) const override;
   double ContactDuration(double r_eff, double m_eff, double speed) const override;
   std::span<const std::string_view> BranchNames() const override;
+  double StoredEnergy(std::span<const ContactState> contacts) const override;
 
   // The resolved parameters (for tests, diagnostics and evaluating the kernel on other scalars).
   const kernel::GranularParams<double>& Params() const { return params_; }

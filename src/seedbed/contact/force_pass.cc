@@ -41,6 +41,73 @@ std::vector<Task> MakeTasks(const std::vector<collision::ClassRange>& ranges) {
   return tasks;
 }
 
+// The contact of sphere pair p as a model sees it, and the lever arms of both clumps; false when
+// the spheres do not touch. The history pointer is left to the caller.
+inline bool SphereContact(const particles::ParticleStore& store, const collision::SpherePair& p,
+                          const Vec3& period, double dt, ContactState& s, Vec3& arm_a,
+                          Vec3& arm_b) {
+  const particles::SpherePose& sa = store.sphere_world[p.sphere_a];
+  const particles::SpherePose& sb = store.sphere_world[p.sphere_b];
+  const Vec3 shift = p.image * period;
+  const Vec3 d = sb.centre + shift - sa.centre;
+  const double dist2 = d.squaredNorm();
+  const double rsum = sa.radius + sb.radius;
+  if (dist2 >= rsum * rsum) return false;
+  const double dist = std::sqrt(dist2);
+  const Vec3 normal = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
+  const double overlap = rsum - dist;
+  const Vec3 point = sa.centre + normal * (sa.radius - 0.5 * overlap);
+  const int A = p.clump_a, B = p.clump_b;
+  arm_a = point - store.position[A];
+  arm_b = point - (store.position[B] + shift);
+  const Vec3& wa = store.angular_velocity[A];
+  const Vec3& wb = store.angular_velocity[B];
+  s.overlap = overlap;
+  s.normal = normal;
+  s.v_rel = (store.velocity[B] + wb.cross(arm_b)) - (store.velocity[A] + wa.cross(arm_a));
+  s.omega_a = wa;
+  s.omega_b = wb;
+  s.arm_a = arm_a.norm();
+  s.arm_b = arm_b.norm();
+  s.radius_a = sa.radius;
+  s.radius_b = sb.radius;
+  s.r_eff = sa.radius * sb.radius / rsum;
+  s.m_eff = store.mass[A] * store.mass[B] / (store.mass[A] + store.mass[B]);
+  s.dt = dt;
+  return true;
+}
+
+// The same for sphere-geometry pair p; arm_b is the contact point relative to the geometry.
+inline bool GeometryContact(const particles::ParticleStore& store, const geometry::Geometry& g,
+                            const collision::GeometryPair& p, const Vec3& period, double dt,
+                            ContactState& s, Vec3& arm_a, Vec3& arm_b) {
+  const particles::SpherePose& sa = store.sphere_world[p.sphere];
+  const Vec3 shift = p.image * period;
+  const Vec3 centre = sa.centre + shift;
+  const geometry::SurfaceDistance sd = g.DistanceWorld(centre);
+  if (sd.distance >= sa.radius) return false;
+  const double overlap = sa.radius - sd.distance;
+  const Vec3 normal = -sd.normal;  // from the sphere into the geometry
+  const Vec3 point = centre + normal * (sa.radius - 0.5 * overlap);
+  const int C = p.clump;
+  arm_a = point - (store.position[C] + shift);
+  arm_b = point - g.position;
+  const Vec3& wa = store.angular_velocity[C];
+  s.overlap = overlap;
+  s.normal = normal;
+  s.v_rel = g.SurfaceVelocity(point) - (store.velocity[C] + wa.cross(arm_a));
+  s.omega_a = wa;
+  s.omega_b = g.motion.spin;
+  s.arm_a = arm_a.norm();
+  s.arm_b = 0;
+  s.radius_a = sa.radius;
+  s.radius_b = 0;
+  s.r_eff = sa.radius;
+  s.m_eff = store.mass[C];
+  s.dt = dt;
+  return true;
+}
+
 }  // namespace
 
 ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
@@ -82,14 +149,8 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
       const auto t0 = Clock::now();
       int n = 0;
       for (std::int32_t k = task.begin; k < task.end; ++k) {
-        const collision::SpherePair& p = pairs[k];
-        const particles::SpherePose& sa = store.sphere_world[p.sphere_a];
-        const particles::SpherePose& sb = store.sphere_world[p.sphere_b];
-        const Vec3 shift = p.image * period;
-        const Vec3 d = sb.centre + shift - sa.centre;
-        const double dist2 = d.squaredNorm();
-        const double rsum = sa.radius + sb.radius;
-        if (dist2 >= rsum * rsum) {
+        ContactState& s = blk.states[n];
+        if (!SphereContact(store, pairs[k], period, dt, s, blk.arm_a[n], blk.arm_b[n])) {
           // Results of a pair not touching last step are zero already.
           if (sphere_history.Active(k)) {
             sphere_history.Reset(k);
@@ -99,34 +160,10 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
           }
           continue;
         }
-        const double dist = std::sqrt(dist2);
-        const Vec3 normal = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
-        const double overlap = rsum - dist;
-        const Vec3 point = sa.centre + normal * (sa.radius - 0.5 * overlap);
-        const int A = p.clump_a, B = p.clump_b;
-        const Vec3 arm_a = point - store.position[A];
-        const Vec3 arm_b = point - (store.position[B] + shift);
-        const Vec3& wa = store.angular_velocity[A];
-        const Vec3& wb = store.angular_velocity[B];
-        ContactState& s = blk.states[n];
-        s.overlap = overlap;
-        s.normal = normal;
-        s.v_rel = (store.velocity[B] + wb.cross(arm_b)) - (store.velocity[A] + wa.cross(arm_a));
-        s.omega_a = wa;
-        s.omega_b = wb;
-        s.arm_a = arm_a.norm();
-        s.arm_b = arm_b.norm();
-        s.radius_a = sa.radius;
-        s.radius_b = sb.radius;
-        s.r_eff = sa.radius * sb.radius / rsum;
-        s.m_eff = store.mass[A] * store.mass[B] / (store.mass[A] + store.mass[B]);
-        s.dt = dt;
         s.history = sphere_history.Slots(k);
         sphere_history.SetActive(k);
         blk.index[n] = k;
-        blk.arm_a[n] = arm_a;
-        blk.arm_b[n] = arm_b;
-        max_rel = std::max(max_rel, overlap / std::min(sa.radius, sb.radius));
+        max_rel = std::max(max_rel, s.overlap / std::min(s.radius_a, s.radius_b));
         ++n;
       }
       const auto t1 = Clock::now();
@@ -152,12 +189,9 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
       int n = 0;
       for (std::int32_t k = task.begin; k < task.end; ++k) {
         const collision::GeometryPair& p = gpairs[k];
-        const geometry::Geometry& g = geometries[p.geometry];
-        const particles::SpherePose& sa = store.sphere_world[p.sphere];
-        const Vec3 shift = p.image * period;
-        const Vec3 centre = sa.centre + shift;
-        const geometry::SurfaceDistance sd = g.DistanceWorld(centre);
-        if (sd.distance >= sa.radius) {
+        ContactState& s = blk.states[n];
+        if (!GeometryContact(store, geometries[p.geometry], p, period, dt, s, blk.arm_a[n],
+                             blk.arm_b[n])) {
           if (geometry_history.Active(k)) {
             geometry_history.Reset(k);
             geometry_forces.force[k].setZero();
@@ -167,32 +201,10 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
           }
           continue;
         }
-        const double overlap = sa.radius - sd.distance;
-        const Vec3 normal = -sd.normal;  // from the sphere into the geometry
-        const Vec3 point = centre + normal * (sa.radius - 0.5 * overlap);
-        const int C = p.clump;
-        const Vec3 arm_a = point - (store.position[C] + shift);
-        const Vec3& wa = store.angular_velocity[C];
-        ContactState& s = blk.states[n];
-        s.overlap = overlap;
-        s.normal = normal;
-        const Vec3 v_surface = g.SurfaceVelocity(point);
-        s.v_rel = v_surface - (store.velocity[C] + wa.cross(arm_a));
-        s.omega_a = wa;
-        s.omega_b = g.motion.spin;
-        s.arm_a = arm_a.norm();
-        s.arm_b = 0;
-        s.radius_a = sa.radius;
-        s.radius_b = 0;
-        s.r_eff = sa.radius;
-        s.m_eff = store.mass[C];
-        s.dt = dt;
         s.history = geometry_history.Slots(k);
         geometry_history.SetActive(k);
         blk.index[n] = k;
-        blk.arm_a[n] = arm_a;
-        blk.arm_b[n] = point - g.position;
-        max_rel = std::max(max_rel, overlap / sa.radius);
+        max_rel = std::max(max_rel, s.overlap / s.radius_a);
         ++n;
       }
       const auto t1 = Clock::now();
@@ -215,6 +227,43 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
     }
   }
   return {n_contacts, n_gcontacts, max_rel, narrow_s, model_s};
+}
+
+double ForcePass::StoredEnergy(const particles::ParticleStore& store,
+                               std::span<const geometry::Geometry> geometries,
+                               const collision::NeighborList& list,
+                               const HistoryStore& sphere_history,
+                               const HistoryStore& geometry_history, double dt) const {
+  double sum = 0;
+  std::vector<ContactState> states;
+  Vec3 arm_a, arm_b;
+  const Vec3 period = list.Period();
+  auto flush = [&](std::uint32_t cls) {
+    if (!states.empty()) sum += models_[cls]->StoredEnergy(states);
+    states.clear();
+  };
+  for (const auto& r : list.sphere_ranges()) {
+    for (std::int32_t k = r.begin; k < r.end; ++k) {
+      if (!sphere_history.Active(k)) continue;
+      ContactState s;
+      if (!SphereContact(store, list.sphere_pairs()[k], period, dt, s, arm_a, arm_b)) continue;
+      s.history = const_cast<double*>(sphere_history.Slots(k));
+      states.push_back(s);
+    }
+    flush(r.pair_class);
+  }
+  for (const auto& r : list.geometry_ranges()) {
+    for (std::int32_t k = r.begin; k < r.end; ++k) {
+      if (!geometry_history.Active(k)) continue;
+      const auto& p = list.geometry_pairs()[k];
+      ContactState s;
+      if (!GeometryContact(store, geometries[p.geometry], p, period, dt, s, arm_a, arm_b)) continue;
+      s.history = const_cast<double*>(geometry_history.Slots(k));
+      states.push_back(s);
+    }
+    flush(r.pair_class);
+  }
+  return sum;
 }
 
 }  // namespace seedbed::contact

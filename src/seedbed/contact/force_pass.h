@@ -51,6 +51,13 @@ class ForcePass {
                      HistoryStore& geometry_history, PairForces& sphere_forces,
                      PairForces& geometry_forces) const;
 
+  // Elastic energy stored in the touching contacts of the last Run [J] (ContactModel::
+  // StoredEnergy; NaN if a model cannot tell).
+  double StoredEnergy(const particles::ParticleStore& store,
+                      std::span<const geometry::Geometry> geometries,
+                      const collision::NeighborList& list, const HistoryStore& sphere_history,
+                      const HistoryStore& geometry_history, double dt) const;
+
   static constexpr int kBlock = 128;
 
  private:

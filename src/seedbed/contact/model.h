@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -26,14 +27,14 @@
 namespace seedbed::contact {
 
 // Bumped whenever this header (or anything a plugin sees) changes incompatibly.
-inline constexpr int kPluginApiVersion = 1;
+inline constexpr int kPluginApiVersion = 2;
 
 // Elastic and inertial properties of one body's material (SPEC section 2).
 struct Material {
   std::string name;
-  double density = 0;          // [kg/m^3]
-  double youngs_modulus = 0;   // E [Pa]
-  double poisson_ratio = 0;    // nu [-]
+  double density = 0;                                                                 // [kg/m^3]
+  double youngs_modulus = 0;                                                          // E [Pa]
+  double poisson_ratio = 0;                                                           // nu [-]
   double ShearModulus() const { return youngs_modulus / (2 * (1 + poisson_ratio)); }  // G [Pa]
 };
 
@@ -61,8 +62,8 @@ class ParamReader {
 
 // Everything a model factory gets for one material pair.
 struct PairContext {
-  Material a;                    // particle material
-  Material b;                    // other particle's, or the geometry's, material
+  Material a;  // particle material
+  Material b;  // other particle's, or the geometry's, material
   PairCoefficients coefficients;
   const ParamReader* params = nullptr;
 };
@@ -78,19 +79,19 @@ struct HistorySlot {
 
 // One touching contact as the pipeline sees it.
 struct ContactState {
-  double overlap;           // delta [m], > 0
-  Vec3 normal;              // unit, from a to b
-  Vec3 v_rel;               // surface velocity of b minus a at the contact point [m/s]
-  Vec3 omega_a;             // angular velocity of body a [rad/s]
-  Vec3 omega_b;             // angular velocity of body b [rad/s]
-  double arm_a;             // |contact point - centre of mass of a| [m]
-  double arm_b;             // |contact point - centre of mass of b| [m] (0 for geometry)
-  double radius_a;          // sphere radius of a [m]
-  double radius_b;          // sphere radius of b [m]; 0 when b is a surface (plane, roller, probe)
-  double r_eff;             // R* = Ra Rb / (Ra + Rb), or Ra against a surface [m]
-  double m_eff;             // m* = ma mb / (ma + mb), or ma against geometry [kg]
-  double dt;                // time step [s]
-  double* history;          // HistorySize() doubles of this contact
+  double overlap;   // delta [m], > 0
+  Vec3 normal;      // unit, from a to b
+  Vec3 v_rel;       // surface velocity of b minus a at the contact point [m/s]
+  Vec3 omega_a;     // angular velocity of body a [rad/s]
+  Vec3 omega_b;     // angular velocity of body b [rad/s]
+  double arm_a;     // |contact point - centre of mass of a| [m]
+  double arm_b;     // |contact point - centre of mass of b| [m] (0 for geometry)
+  double radius_a;  // sphere radius of a [m]
+  double radius_b;  // sphere radius of b [m]; 0 when b is a surface (plane, roller, probe)
+  double r_eff;     // R* = Ra Rb / (Ra + Rb), or Ra against a surface [m]
+  double m_eff;     // m* = ma mb / (ma + mb), or ma against geometry [kg]
+  double dt;        // time step [s]
+  double* history;  // HistorySize() doubles of this contact
 };
 
 struct ContactResult {
@@ -116,6 +117,14 @@ class ContactModel {
   virtual double ContactDuration(double r_eff, double m_eff, double speed) const = 0;
   // Names of the force-law branches reported in ContactResult::branch.
   virtual std::span<const std::string_view> BranchNames() const { return {}; }
+  // Elastic energy stored in these contacts [J]: what their springs would give back if the
+  // contacts were unloaded along their current unloading path. Used for the energy balance
+  // (dissipated = work in - change of kinetic and potential energy - stored); it must not change
+  // the history. NaN when the model cannot tell.
+  virtual double StoredEnergy(std::span<const ContactState> contacts) const {
+    (void)contacts;
+    return std::numeric_limits<double>::quiet_NaN();
+  }
 
   int HistorySize() const {
     int n = 0;
@@ -166,12 +175,11 @@ inline double DampingBeta(double restitution) {
 }  // namespace seedbed::contact
 
 // Defines a plugin's entry points (at namespace scope, once per shared library).
-#define SEEDBED_CONTACT_PLUGIN(register_function)                                          \
-  extern "C" __attribute__((visibility("default"))) int                                    \
-  seedbed_contact_plugin_api_version() {                                                   \
-    return ::seedbed::contact::kPluginApiVersion;                                          \
-  }                                                                                        \
-  extern "C" __attribute__((visibility("default"))) void seedbed_contact_plugin_register( \
-      ::seedbed::contact::ModelRegistrar* registrar) {                                     \
-    register_function(*registrar);                                                         \
+#define SEEDBED_CONTACT_PLUGIN(register_function)                                              \
+  extern "C" __attribute__((visibility("default"))) int seedbed_contact_plugin_api_version() { \
+    return ::seedbed::contact::kPluginApiVersion;                                              \
+  }                                                                                            \
+  extern "C" __attribute__((visibility("default"))) void seedbed_contact_plugin_register(      \
+      ::seedbed::contact::ModelRegistrar* registrar) {                                         \
+    register_function(*registrar);                                                             \
   }

@@ -167,8 +167,10 @@ void World::Step() {
   const double t = time();
   UpdateGeometry(t);
   if (!ledger_.started) {
+    const Energies e = ComputeEnergies();
     ledger_.started = true;
-    ledger_.initial_mechanical = ComputeEnergies().Mechanical();
+    ledger_.initial_mechanical = e.Mechanical();
+    ledger_.initial_stored = e.contact_stored;
   }
 
   auto t0 = Clock::now();
@@ -233,8 +235,11 @@ Energies World::ComputeEnergies() const {
     e.potential -= store_.mass[i] * options_.gravity.dot(store_.position[i]);
   }
   e.geometry_work = ledger_.geometry_work;
+  e.contact_stored = force_pass_.StoredEnergy(store_, geometries_, list_, sphere_history_,
+                                              geometry_history_, options_.dt);
   if (ledger_.started) {
     e.contact_absorbed = e.geometry_work - (e.Mechanical() - ledger_.initial_mechanical);
+    e.dissipated = e.contact_absorbed - (e.contact_stored - ledger_.initial_stored);
   }
   return e;
 }

@@ -67,6 +67,10 @@ struct Energies {
   // Energy taken up by the contacts since t0 (stored in deformed contacts plus dissipated by
   // damping, friction and plasticity): geometry_work - change of kinetic and potential energy.
   double contact_absorbed = 0;
+  double contact_stored = 0;  // elastic energy in the contacts now (ContactModel::StoredEnergy)
+  // Dissipated since t0: contact_absorbed - (contact_stored - stored at t0). NaN if a contact
+  // model cannot report its stored energy.
+  double dissipated = 0;
   double Mechanical() const { return kinetic_translational + kinetic_rotational + potential; }
 };
 
@@ -119,6 +123,7 @@ class World {
   struct EnergyLedger {
     bool started = false;
     double initial_mechanical = 0;  // [J] at the first step
+    double initial_stored = 0;      // [J] elastic energy in the contacts at the first step
     double geometry_work = 0;       // [J]
   };
   const EnergyLedger& energy_ledger() const { return ledger_; }

@@ -128,6 +128,7 @@ void WriteCheckpoint(const std::string& path, const dynamics::World& world,
     e.WriteScalar<std::int64_t>("started", ledger.started ? 1 : 0);
     e.WriteScalar<double>("initial_mechanical", ledger.initial_mechanical);
     e.WriteScalar<double>("geometry_work", ledger.geometry_work);
+    e.WriteScalar<double>("initial_stored", ledger.initial_stored);
 
     Group x = f.CreateGroup("extra");
     if (extra) extra(x);
@@ -239,6 +240,7 @@ void ReadCheckpoint(const std::string& path, dynamics::World& world,
     ledger.started = f.ReadScalar<std::int64_t>("energy/started") != 0;
     ledger.initial_mechanical = f.ReadScalar<double>("energy/initial_mechanical");
     ledger.geometry_work = f.ReadScalar<double>("energy/geometry_work");
+    ledger.initial_stored = f.ReadScalar<double>("energy/initial_stored");
     world.RestoreEnergyLedger(ledger);
     world.RestoreClock(f.ReadScalar<double>("run/start_time"),
                        f.ReadScalar<std::int64_t>("run/step"));

@@ -106,13 +106,17 @@ std::unique_ptr<Scene> Scene::FromConfig(const Config& root, Particles particles
                       ? collision::BroadphaseAlgorithm::kDynamicTree
                       : collision::BroadphaseAlgorithm::kSweepAndPrune;
   Config ts = root.ChildOrEmpty("time_step");
-  if (ts.Has("dt") && ts.Has("rayleigh_fraction")) {
-    Fail(ts.Origin(), ": time_step: give either dt or rayleigh_fraction, not both");
+  if (ts.Has("dt") && (ts.Has("rayleigh_fraction") || ts.Has("steps_per_contact"))) {
+    Fail(ts.Origin(),
+         ": time_step: give either dt or rayleigh_fraction / steps_per_contact, not both");
   }
   if (ts.Has("dt")) {
     s.requested_dt_ = ts.RequirePositive("dt");
   } else {
-    s.rayleigh_fraction_ = ts.InRange("rayleigh_fraction", kDefaultRayleighFraction, 1e-6, 1.0);
+    s.rayleigh_fraction_ =
+        ts.InRange("rayleigh_fraction", kDefaultRayleighFraction, 1e-6, kMaxRayleighFraction);
+    s.steps_per_contact_ =
+        ts.InRange("steps_per_contact", kDefaultStepsPerContact, kMinStepsPerContact, 1e6);
   }
   s.reference_speed_ = ts.Positive("reference_speed_mps", 1.0);
   wo.dt = s.requested_dt_ > 0 ? s.requested_dt_ : 1e-5;  // provisional until FinishSetup
@@ -433,8 +437,8 @@ void Scene::FinishSetup() {
            rep.contact_duration, " s of ", rep.contact_pair, ")");
     }
   } else {
-    rep.dt = std::min(rayleigh_fraction_ * rep.rayleigh_time,
-                      rep.contact_duration / kDefaultStepsPerContact);
+    rep.dt =
+        std::min(rayleigh_fraction_ * rep.rayleigh_time, rep.contact_duration / steps_per_contact_);
   }
   if (rep.dt != world_->dt()) world_->SetTimeStep(rep.dt);  // equal after a restart
   time_step_ = rep;

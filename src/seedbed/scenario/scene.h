@@ -5,7 +5,7 @@
 //   seed: 1                                   # every random choice derives from it
 //   domain:   {min: [x, y, z], max: [x, y, z], periodic: y, on_exit: remove}
 //   gravity:  [0, 0, -9.81]
-//   time_step: {dt: 5.0e-5}                   # or {rayleigh_fraction: 0.2}
+//   time_step: {rayleigh_fraction: 0.2, steps_per_contact: 20}   # or {dt: 5.0e-5}
 //   collision: {skin: 0.0015, broadphase: sweep_and_prune}
 //   materials: {...}   contact: {...}         # contact/interaction_table.h
 //   templates: {file: my_clods.yaml}          # default: the five built-in fragment-soil clods
@@ -99,6 +99,7 @@ class Scene {
   int particle_material_ = 0;
   double requested_dt_ = 0;  // 0: derive from the limits
   double rayleigh_fraction_ = kDefaultRayleighFraction;
+  double steps_per_contact_ = kDefaultStepsPerContact;
   double reference_speed_ = 1.0;
   TimeStepReport time_step_;
 };

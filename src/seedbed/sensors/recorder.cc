@@ -69,6 +69,8 @@ void Recorder::AfterStep(const dynamics::World& world) {
   energy_.potential.push_back(e.potential);
   energy_.geometry_work.push_back(e.geometry_work);
   energy_.contact_absorbed.push_back(e.contact_absorbed);
+  energy_.contact_stored.push_back(e.contact_stored);
+  energy_.dissipated.push_back(e.dissipated);
   energy_.contacts.push_back(world.last_stats().sphere_contacts);
   steps_in_interval_ = 0;
   ++next_sample_;
@@ -106,6 +108,8 @@ void WriteSeries(io::Group& group, const std::vector<WrenchSeries>& wrenches,
   e.WriteVector("potential", energy.potential).SetAttribute("unit", "J");
   e.WriteVector("geometry_work", energy.geometry_work).SetAttribute("unit", "J");
   e.WriteVector("contact_absorbed", energy.contact_absorbed).SetAttribute("unit", "J");
+  e.WriteVector("contact_stored", energy.contact_stored).SetAttribute("unit", "J");
+  e.WriteVector("dissipated", energy.dissipated).SetAttribute("unit", "J");
   e.WriteVector("particle_contacts", energy.contacts);
 }
 
@@ -149,6 +153,8 @@ void Recorder::Restore(const io::Group& group) {
   energy_.potential = e.ReadVector<double>("potential");
   energy_.geometry_work = e.ReadVector<double>("geometry_work");
   energy_.contact_absorbed = e.ReadVector<double>("contact_absorbed");
+  energy_.contact_stored = e.ReadVector<double>("contact_stored");
+  energy_.dissipated = e.ReadVector<double>("dissipated");
   energy_.contacts = e.ReadVector<std::int64_t>("particle_contacts");
 }
 

@@ -36,7 +36,8 @@ struct WrenchSeries {
 };
 
 struct EnergySeries {
-  std::vector<double> time, kinetic, rotational, potential, geometry_work, contact_absorbed;
+  std::vector<double> time, kinetic, rotational, potential, geometry_work, contact_absorbed,
+      contact_stored, dissipated;
   std::vector<std::int64_t> contacts;  // particle-particle contacts
 };
 
