@@ -1,0 +1,36 @@
+#!/usr/bin/python3
+"""Table of the convergence study (scripts/convergence_study.sh): Fn0 and SC of every variant
+and their change against the base slice, with the probes' standard error of SC."""
+import math
+import sys
+
+import h5py
+
+out = sys.argv[1] if len(sys.argv) > 1 else "out/convergence"
+names = ["base", "wide", "long", "deep", "dt2", "seed2"]
+rows = {}
+for name in names:
+    for depth in (40, 100):
+        try:
+            with h5py.File(f"{out}/{name}.h{depth}.h5", "r") as f:
+                a = f["compaction"].attrs
+                s = f["summary"].attrs
+                sc = f["compaction/probes/SC"][()]
+                rows[(name, depth)] = dict(Fn0=a["Fn0_N"], SC=a["SC_kPa"],
+                                           SC_se=sc.std(ddof=1) / math.sqrt(len(sc)),
+                                           spheres=int(a["spheres"]), wall=s["wall_s"],
+                                           steps=int(s["steps"]))
+        except (OSError, KeyError):
+            pass
+print("| variant | h (mm) | spheres | Fn0 (N) | change | SC (kPa) | change | SC std. error | wall (s) |")
+print("|---|---|---|---|---|---|---|---|---|")
+for name in names:
+    for depth in (40, 100):
+        r = rows.get((name, depth))
+        b = rows.get(("base", depth))
+        if not r:
+            continue
+        dF = "" if name == "base" or not b else f"{100 * (r['Fn0'] / b['Fn0'] - 1):+.1f} %"
+        dS = "" if name == "base" or not b else f"{100 * (r['SC'] / b['SC'] - 1):+.1f} %"
+        print(f"| {name} | {depth} | {r['spheres']} | {r['Fn0']:.0f} | {dF} | {r['SC']:.0f} | {dS} | "
+              f"{r['SC_se']:.0f} | {r['wall']:.0f} |")
