@@ -165,9 +165,11 @@ void RunContext::ResetSummary() {
 
 void RunContext::MaybeSnapshot(bool force) {
   const dynamics::World& world = scene_.world();
+  if (world.step() == last_snapshot_step_) return;  // the final one may fall on an interval
   if (force ||
       (output_.snapshot_interval_s > 0 && world.time() + 0.5 * world.dt() >= next_snapshot_)) {
     snapshots_->Write(world);
+    last_snapshot_step_ = world.step();
     if (output_.snapshot_interval_s > 0) {
       while (next_snapshot_ <= world.time() + 0.5 * world.dt()) {
         next_snapshot_ += output_.snapshot_interval_s;

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -93,6 +94,7 @@ class RunContext {
   std::unique_ptr<sensors::Recorder> recorder_;
   RunSummary summary_;
   double next_snapshot_ = 0;
+  std::int64_t last_snapshot_step_ = -1;
   double next_checkpoint_ = 0;
   bool resumed_ = false;
   std::size_t baseline_rss_ = 0;

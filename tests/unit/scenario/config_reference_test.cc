@@ -190,7 +190,8 @@ std::filesystem::path RunOk(const std::vector<std::string>& args, const TempDir&
 std::vector<Resolved> ReferenceRuns(const TempDir& dir) {
   const std::vector<std::vector<std::string>> variants = {
       {},
-      {"--set", "time_step={rayleigh_fraction: 0.2, reference_speed_mps: 1.0}"},
+      {"--set",
+       "time_step={rayleigh_fraction: 0.2, steps_per_contact: 20, reference_speed_mps: 1.0}"},
       {"--set", "run={duration_s: 0.00035, warmup_steps: 0}"},
       {"--set", "particles.generate.scale={distribution: fixed, value: 1.0}"},
   };
@@ -282,17 +283,22 @@ TEST(ConfigReference, DocumentedDefaultsAreTheValuesTheCodeFillsIn) {
   for (const auto& [key, row] : DocumentedRows()) {
     if (!row.literal_default) continue;
     const YAML::Node expected = YAML::Load(*row.literal_default);
+    // A key of list elements (geometry[].type) or one the second run sets (the scale) also
+    // appears with given values; at least one occurrence must be the filled-in default.
     bool found = false;
+    bool matches = false;
+    std::string seen;
     for (const Resolved& run : runs) {
       for (const Node& n : run.nodes) {
         if (n.typed != key && n.generic != key) continue;
         found = true;
-        EXPECT_TRUE(SameValue(n.value, expected))
-            << key << ": docs/config.md says the default is " << *row.literal_default
-            << ", the code fills in " << YAML::Dump(n.value);
+        matches = matches || SameValue(n.value, expected);
+        seen.append(" ").append(YAML::Dump(n.value));
       }
     }
     EXPECT_TRUE(found) << key << ": the minimal configs of this test do not exercise its default";
+    EXPECT_TRUE(!found || matches) << key << ": docs/config.md says the default is "
+                                   << *row.literal_default << ", the code fills in" << seen;
     ++checked;
   }
   EXPECT_GT(checked, 40);

@@ -147,7 +147,8 @@ TEST(SceneErrors, TimeStepAboveTheStableLimitNamesTheRayleighTimeAndTheSmallestS
 
   // Soft springs: the Rayleigh time of the 3 mm sphere is the binding limit.
   const std::string soft = "contact.pairs.0.params.normal_stiffness=10";
-  std::string e = BuildError({spheres, soft, StrCat("time_step.dt=", 1.2 * rayleigh)});
+  const std::string soft_walls = "contact.pairs.1.params.normal_stiffness=10";
+  std::string e = BuildError({spheres, soft, soft_walls, StrCat("time_step.dt=", 1.2 * rayleigh)});
   EXPECT_NE(e.find(StrCat("<string>: time_step.dt = ", 1.2 * rayleigh,
                           " s is above the stable limit ", rayleigh, " s")),
             std::string::npos)
@@ -165,7 +166,7 @@ TEST(SceneErrors, TimeStepAboveTheStableLimitNamesTheRayleighTimeAndTheSmallestS
 
   // Just below the limit the step is taken, and the report names the same sphere.
   const double below = std::stod(StrCat(0.9 * rayleigh));  // as the config text holds it
-  const auto scene = Build({spheres, soft, StrCat("time_step.dt=", below)});
+  const auto scene = Build({spheres, soft, soft_walls, StrCat("time_step.dt=", below)});
   EXPECT_EQ(scene->world().dt(), below);
   EXPECT_EQ(scene->time_step().rayleigh_material, "soil");
   EXPECT_EQ(scene->time_step().rayleigh_radius, 0.003);
@@ -266,8 +267,9 @@ TEST(SceneErrors, MissingOrContradictoryKeysAreNamed) {
   const std::string spheres = Import(TwoSpheres(dir));
   EXPECT_EQ(BuildError({spheres, "domain={max: [0.1, 0.08, 0.2]}"}),
             "<string>: domain.min: missing (required)");
-  EXPECT_EQ(BuildError({spheres, "time_step={dt: 5.0e-5, rayleigh_fraction: 0.2}"}),
-            "<string>: time_step: give either dt or rayleigh_fraction, not both");
+  EXPECT_EQ(
+      BuildError({spheres, "time_step={dt: 5.0e-5, rayleigh_fraction: 0.2}"}),
+      "<string>: time_step: give either dt or rayleigh_fraction / steps_per_contact, not both");
   EXPECT_EQ(BuildError({spheres, "domain.periodic=w"}),
             "<string>: domain.periodic = 'w': must be x, y, z or none");
   EXPECT_EQ(BuildError({spheres, "geometry.0.faces=[x-, y+]"}),
