@@ -9,7 +9,7 @@ seed: 1
 domain: {min: [-0.01, 0.0, -0.01], max: [0.61, 0.30, 0.40], periodic: y}
 gravity: [0, 0, -9.81]
 time_step: {dt: 5.0e-5}
-collision: {skin: 0.0015, broadphase: sweep_and_prune}
+collision: {skin: 0.0015, broadphase: dynamic_tree}
 materials:
   soil: {density: 2600, shear_modulus: 1.0e6, poisson_ratio: 0.28}
   steel: {density: 7850, youngs_modulus: 2.0e11, poisson_ratio: 0.3}

@@ -2,11 +2,13 @@
 # The convergence study of docs/convergence.md: the default slice (configs/slice.yaml) against a
 # wider, a longer and a deeper slice, a smaller time step and another random bed, each at
 # v = 1.0 m/s and h = 40 and 100 mm. Writes out/convergence/ and prints the table.
-#   scripts/convergence_study.sh [--threads N]     (about 1.5 hours on two cores)
+#   scripts/convergence_study.sh [--threads N]
+# Environment: DEPTHS (default "40 100"), SEEDBED (the binary, default build/bin/seedbed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 threads=${2:-0}
-seedbed=build/bin/seedbed
+seedbed=${SEEDBED:-build/bin/seedbed}
+depths=${DEPTHS:-40 100}
 out=out/convergence
 mkdir -p "$out"
 declare -A variants=(
@@ -19,7 +21,7 @@ declare -A variants=(
 for name in base wide long deep seed2; do
   [[ -f "$out/$name.bed.h5" ]] || $seedbed bed configs/slice.yaml ${variants[$name]} \
       --threads "$threads" --out "$out/$name.bed.h5"
-  for depth in 40 100; do
+  for depth in $depths; do
     pass="$out/$name.h$depth.h5"
     [[ -f "$pass" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$pass','r') else 1)" && continue
     $seedbed compact configs/slice.yaml ${variants[$name]} --bed "$out/$name.bed.h5" \
@@ -27,7 +29,7 @@ for name in base wide long deep seed2; do
   done
 done
 # The time step: the base bed, passes with twice the steps per contact.
-for depth in 40 100; do
+for depth in $depths; do
   pass="$out/dt2.h$depth.h5"
   [[ -f "$pass" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$pass','r') else 1)" && continue
   $seedbed compact configs/slice.yaml --set time_step.steps_per_contact=40 --bed "$out/base.bed.h5" \

@@ -42,7 +42,7 @@ struct WorldOptions {
   Vec3 gravity{0, 0, -9.81};    // [m/s^2]
   double skin = 0.0015;         // neighbour-list skin [m]
   double proxy_slack = 0.0015;  // extra margin of the broadphase boxes [m]
-  collision::BroadphaseAlgorithm broadphase = collision::BroadphaseAlgorithm::kSweepAndPrune;
+  collision::BroadphaseAlgorithm broadphase = collision::BroadphaseAlgorithm::kDynamicTree;
   collision::Aabb domain;            // [m]; clumps whose centre leaves it are handled by on_exit
   collision::PeriodicAxis periodic;  // at most one periodic axis
   enum class OnExit { kRemove, kError } on_exit = OnExit::kRemove;

@@ -101,7 +101,7 @@ std::unique_ptr<Scene> Scene::FromConfig(const Config& root, Particles particles
   Config collision = root.ChildOrEmpty("collision");
   wo.skin = collision.Positive("skin", 0.0015);
   wo.proxy_slack = collision.NonNegative("proxy_slack", wo.skin);
-  wo.broadphase = collision.OneOf("broadphase", "sweep_and_prune",
+  wo.broadphase = collision.OneOf("broadphase", "dynamic_tree",
                                   {"sweep_and_prune", "dynamic_tree"}) == "dynamic_tree"
                       ? collision::BroadphaseAlgorithm::kDynamicTree
                       : collision::BroadphaseAlgorithm::kSweepAndPrune;

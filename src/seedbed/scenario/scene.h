@@ -6,7 +6,7 @@
 //   domain:   {min: [x, y, z], max: [x, y, z], periodic: y, on_exit: remove}
 //   gravity:  [0, 0, -9.81]
 //   time_step: {rayleigh_fraction: 0.2, steps_per_contact: 20}   # or {dt: 5.0e-5}
-//   collision: {skin: 0.0015, broadphase: sweep_and_prune}
+//   collision: {skin: 0.0015, broadphase: dynamic_tree}
 //   materials: {...}   contact: {...}         # contact/interaction_table.h
 //   templates: {file: my_clods.yaml}          # default: the five built-in fragment-soil clods
 //   particles: {material: soil, import: {...}, generate: {...}}
