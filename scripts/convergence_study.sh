@@ -13,26 +13,25 @@ out=out/convergence
 mkdir -p "$out"
 declare -A variants=(
   [base]=""
+  [dt2]="--set time_step.steps_per_contact=40"
+  [seed2]="--set seed=2"
   [wide]="--set bed.width_m=0.105"
   [long]="--set bed.length_m=1.2"
   [deep]="--set bed.depth_m=0.3"
-  [seed2]="--set seed=2"
 )
-for name in base wide long deep seed2; do
-  [[ -f "$out/$name.bed.h5" ]] || $seedbed bed configs/slice.yaml ${variants[$name]} \
-      --threads "$threads" --out "$out/$name.bed.h5"
+done_pass() {
+  [[ -f "$1" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$1','r') else 1)"
+}
+# Cheapest first: the time step reuses the base bed.
+for name in base dt2 seed2 wide long deep; do
+  bed="$out/$name.bed.h5"
+  [[ $name == dt2 ]] && bed="$out/base.bed.h5"
+  [[ -f "$bed" ]] || $seedbed bed configs/slice.yaml ${variants[$name]} --threads "$threads" --out "$bed"
   for depth in $depths; do
     pass="$out/$name.h$depth.h5"
-    [[ -f "$pass" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$pass','r') else 1)" && continue
-    $seedbed compact configs/slice.yaml ${variants[$name]} --bed "$out/$name.bed.h5" \
+    done_pass "$pass" && continue
+    $seedbed compact configs/slice.yaml ${variants[$name]} --bed "$bed" \
       --speed 1.0 --depth "$depth" --threads "$threads" --out "$pass"
   done
-done
-# The time step: the base bed, passes with twice the steps per contact.
-for depth in $depths; do
-  pass="$out/dt2.h$depth.h5"
-  [[ -f "$pass" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$pass','r') else 1)" && continue
-  $seedbed compact configs/slice.yaml --set time_step.steps_per_contact=40 --bed "$out/base.bed.h5" \
-    --speed 1.0 --depth "$depth" --threads "$threads" --out "$pass"
 done
 /usr/bin/python3 scripts/convergence_table.py "$out"
