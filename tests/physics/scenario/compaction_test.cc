@@ -211,8 +211,8 @@ TEST_F(CompactionErrors, BedFromAnotherConfig) {
   ExpectStops(TinyBed(), 1.0, 20,
               "was made with another config: seed = 3 there, 4 in tiny.yaml (make a new bed", other);
   std::string wider = kTinyCompaction;
-  wider.replace(wider.find("width_m: 0.04"), 13, "width_m: 0.05");
-  ExpectStops(TinyBed(), 1.0, 20, "bed.width_m = 0.04 there, 0.05 in tiny.yaml", wider);
+  wider.replace(wider.find("width_m: 0.07"), 13, "width_m: 0.08");
+  ExpectStops(TinyBed(), 1.0, 20, "bed.width_m = 0.07 there, 0.08 in tiny.yaml", wider);
 }
 
 TEST_F(CompactionErrors, NotABedFile) {
