@@ -104,6 +104,7 @@ CompactionOptions CompactionOptions::FromConfig(const Config& root) {
   o.roller.rolling = r.OneOf("sense", "rolling", {"rolling", "counter"}) == "rolling";
   o.roller.material = r.Get<std::string>("material", o.roller.material);
   o.roller.approach = r.NonNegative("approach_m", o.roller.approach);
+  o.roller.exit_gap = r.NonNegative("exit_gap_m", o.roller.diameter);
   o.roller.lift_speed = r.Positive("lift_speed_mps", o.roller.lift_speed);
   Config p = root.ChildOrEmpty("probes");
   o.probes.count = p.Get<int>("count", o.probes.count);
@@ -171,9 +172,13 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
          " mm above the floor)");
   }
   const double R = 0.5 * opt.roller.diameter;
-  if (bin.length < 4 * R) {
+  // The roller's centre travels from -R - approach to L - R - exit_gap; it is fully in the bed
+  // from about x = R on.
+  if (bin.length - R - opt.roller.ExitGap() < 2 * R) {
     Fail("bed.length_m = ", bin.length, " m is too short for a roller of ", opt.roller.diameter,
-         " m: the bed must be at least two roller diameters long");
+         " m stopping ", opt.roller.ExitGap(),
+         " m before the far wall (roller.exit_gap_m): the bed "
+         "must be at least 1.5 roller diameters + exit_gap_m long");
   }
 
   bin.AddWalls(*scene);
@@ -187,7 +192,7 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
                            : geometry::Shape::Cylinder(R, std::min(opt.roller.length, bin.width));
     g.orientation = OrientationFromAxis(Vec3::UnitY());
     const Vec3 start(-R - opt.roller.approach, 0.5 * bin.width, surface - h + R);
-    const double x_stop = bin.length - R - opt.roller.approach;
+    const double x_stop = bin.length - R - opt.roller.ExitGap();
     const double t_travel = (x_stop - start.x()) / speed;
     const double t_lift = (h + 0.02) / opt.roller.lift_speed;
     g.motion = geometry::Motion(start);

@@ -8,7 +8,10 @@
 //     sense: rolling       # rolling (bottom moving backwards, as when rolling) or counter
 //     material: steel
 //     approach_m: 0.02     # gap between the roller and the start wall at t = 0
-//     lift_speed_mps: 0.2  # at the end of the bed the roller rises out of the soil
+//     exit_gap_m: 0.23     # the roller stops and rises when its front is this far from the far
+//                          # wall (default: one diameter), so that the soil it pushes ahead is
+//                          # never squeezed against the wall
+//     lift_speed_mps: 0.2  # ... rising out of the soil at this speed
 //   probes:
 //     count: 19
 //     diameter_m: 0.012    # TJSD-750
@@ -22,13 +25,13 @@
 //   window: {onset_fraction: 0.05, smooth_s: 0.05, band_sigmas: 3, band_fraction: 0.05}
 //
 // Phases: (1) the roller, its bottom at depth h below the bed's surface height (h = 0, see
-// scenario/surface.h), enters from the start wall at speed v while spinning, travels to the far
-// end and rises out; Fn (vertical force on the roller) and the draught force are sampled at
-// 100 Hz and scaled to the roller length; the full-contact window t1..t2 is detected
-// (scenario/window.h) and Fn0 is the mean of Fn over it. (2) After settle_s the probes, spread
-// evenly over the track the roller compacted in t1..t2 (two staggered rows across the slice),
-// penetrate synchronously; the force on each is sampled at 100 Hz; SC_i = max F_i / S with
-// S = pi d^2 / 4, and SC = max of the average force / S (the paper's definition), in kPa.
+// scenario/surface.h), enters from the start wall at speed v while spinning, travels until its
+// front is exit_gap_m from the far wall and rises out; Fn (vertical force on the roller) and the
+// draught force are sampled at 100 Hz and scaled to the roller length; the full-contact window
+// t1..t2 is detected (scenario/window.h) and Fn0 is the mean of Fn over it. (2) After settle_s the
+// probes, spread evenly over the track the roller compacted in t1..t2 (two staggered rows across
+// the slice), penetrate synchronously; the force on each is sampled at 100 Hz; SC_i = max F_i / S
+// with S = pi d^2 / 4, and SC = max of the average force / S (the paper's definition), in kPa.
 #pragma once
 
 #include <string>
@@ -47,7 +50,9 @@ struct RollerOptions {
   bool rolling = true;
   std::string material = "steel";
   double approach = 0.02;
+  double exit_gap = -1;  // < 0: one diameter
   double lift_speed = 0.2;
+  double ExitGap() const { return exit_gap < 0 ? diameter : exit_gap; }
 };
 
 struct ProbeOptions {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <csignal>
@@ -60,9 +61,11 @@ SweepGrid SweepGrid::FromConfig(const Config& root) {
     std::set<double> seen;
     for (double x : v) {
       if (!std::isfinite(x) || x < 0 || (!zero_allowed && x == 0)) {
-        Fail(root.Origin(), ": ", s.KeyPath(key), ": ", x, ": must be ", zero_allowed ? ">= 0" : "> 0");
+        Fail(root.Origin(), ": ", s.KeyPath(key), ": ", x, ": must be ",
+             zero_allowed ? ">= 0" : "> 0");
       }
-      if (!seen.insert(x).second) Fail(root.Origin(), ": ", s.KeyPath(key), ": ", x, " is given twice");
+      if (!seen.insert(x).second)
+        Fail(root.Origin(), ": ", s.KeyPath(key), ": ", x, " is given twice");
     }
   };
   check(g.depths_mm, "depths_mm", true);
@@ -70,10 +73,16 @@ SweepGrid SweepGrid::FromConfig(const Config& root) {
   return g;
 }
 
+// The shortest text that reads back as the same double: distinct grid values get distinct
+// names (0.6 and 0.6000001 m/s), the usual ones stay short (40, 12.5, 0.45).
+static std::string Shortest(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
 std::string PointName(double depth_mm, double speed_mps) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "h%.6gmm_v%.6gmps", depth_mm, speed_mps);
-  return buf;
+  return StrCat("h", Shortest(depth_mm), "mm_v", Shortest(speed_mps), "mps");
 }
 
 const char* PointStatusName(PointStatus status) {
@@ -314,8 +323,9 @@ class Mpi {
     MPI_Comm_free(&node);
 #else
     if (LaunchedByMpirun()) {
-      Fail("sweep: launched by mpirun, but this seedbed was built without MPI (every process "
-           "would run every point); rebuild with MPI (libopenmpi-dev) or run without mpirun");
+      Fail(
+          "sweep: launched by mpirun, but this seedbed was built without MPI (every process "
+          "would run every point); rebuild with MPI (libopenmpi-dev) or run without mpirun");
     }
 #endif
   }
@@ -433,8 +443,8 @@ struct Setup {
 double SimulatedDuration(const Setup& s, const SweepPoint& p) {
   const RollerOptions& r = s.compaction.roller;
   const ProbeOptions& q = s.compaction.probes;
-  return s.bin.length / p.speed_mps + (p.depth_mm * 1e-3 + 0.02) / r.lift_speed + q.settle +
-         (q.clearance + q.depth) / q.speed;
+  return (s.bin.length - r.ExitGap() + r.approach) / p.speed_mps +
+         (p.depth_mm * 1e-3 + 0.02) / r.lift_speed + q.settle + (q.clearance + q.depth) / q.speed;
 }
 
 // Longest-processing-time-first: each point, longest first, to the least loaded rank. Returns,
@@ -591,8 +601,8 @@ void RunWorkers(const Setup& s, const std::string& bed, const std::string& progr
     {
       std::ofstream log(log_path, std::ios::app);
       const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-      log << "=== sweep: point " << p.name << " (v = " << p.speed_mps
-          << " m/s, h = " << p.depth_mm << " mm), started " << std::ctime(&now);
+      log << "=== sweep: point " << p.name << " (v = " << p.speed_mps << " m/s, h = " << p.depth_mm
+          << " mm), started " << std::ctime(&now);
     }
     std::error_code ec;
     Worker w;
@@ -672,9 +682,9 @@ void RunWorkers(const Setup& s, const std::string& bed, const std::string& progr
       if (r == running[k].pid) {
         finish(running[k], status);
       } else {
-        RecordFailure(s.paths, points[running[k].point],
-                      StrCat("lost the worker process ", running[k].pid, ": ",
-                             std::strerror(errno)));
+        RecordFailure(
+            s.paths, points[running[k].point],
+            StrCat("lost the worker process ", running[k].pid, ": ", std::strerror(errno)));
         ++finished;
       }
       running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
@@ -704,14 +714,17 @@ Prepared Prepare(const Setup& s, const SweepOptions& options) {
   const fs::path out_dir = fs::path(paths.out).parent_path();
   if (!out_dir.empty()) fs::create_directories(out_dir);
   std::error_code ec;
-  const bool points_exist = fs::is_directory(paths.points_dir, ec) && !fs::is_empty(paths.points_dir, ec);
+  const bool points_exist =
+      fs::is_directory(paths.points_dir, ec) && !fs::is_empty(paths.points_dir, ec);
   if (!options.resume) {
     if (points_exist) {
-      Fail(paths.points_dir, ": holds the points of an earlier sweep; continue it with --resume, "
+      Fail(paths.points_dir,
+           ": holds the points of an earlier sweep; continue it with --resume, "
            "or remove the folder (or choose another --out)");
     }
     if (options.bed.empty() && fs::exists(paths.bed)) {
-      Fail(paths.bed, ": the bed of an earlier sweep; continue that sweep with --resume, pass the "
+      Fail(paths.bed,
+           ": the bed of an earlier sweep; continue that sweep with --resume, pass the "
            "bed with --bed, or remove it");
     }
   }
@@ -776,7 +789,8 @@ void ShareBed(const Mpi& mpi, const std::string& bed) {
   const std::vector<int> states = mpi.AllGather(state);
   for (std::size_t r = 0; r < states.size(); ++r) {
     if (states[r] == 2) {
-      Fail("sweep: the bed ", bed, " of rank ", r, " differs from that of rank 0 (remove it there "
+      Fail("sweep: the bed ", bed, " of rank ", r,
+           " differs from that of rank 0 (remove it there "
            "to have rank 0's copy sent, or give every rank the same bed)");
     }
   }
@@ -869,8 +883,8 @@ void WriteMerged(const Setup& s, const Prepared& prep, const SweepResult& result
     for (const SweepPoint* p : done) files.push_back(points_folder + "/" + p->name + ".h5");
     results.WriteStrings("point", files);
     results.SetAttribute("count", static_cast<std::int64_t>(done.size()));
-    results.SetAttribute(
-        "SC_std_kPa", "standard error of SC_kPa: the probes' standard deviation / sqrt(probes)");
+    results.SetAttribute("SC_std_kPa",
+                         "standard error of SC_kPa: the probes' standard deviation / sqrt(probes)");
     results.SetAttribute("Fn0_std_N",
                          "standard error of Fn0_N: the window's standard deviation / "
                          "sqrt(effective samples), lag-1 autocorrelation");
@@ -905,13 +919,11 @@ void WriteMerged(const Setup& s, const Prepared& prep, const SweepResult& result
     summary.SetAttribute("points", static_cast<std::int64_t>(result.points.size()));
     summary.SetAttribute("done", result.Count(PointStatus::kDone));
     summary.SetAttribute("failed", result.Count(PointStatus::kFailed));
-    summary.SetAttribute("pending", result.Count(PointStatus::kPending) +
-                                        result.Count(PointStatus::kStopped));
-    summary.SetAttribute("complete", result.Count(PointStatus::kPending) +
-                                                 result.Count(PointStatus::kStopped) ==
-                                             0
-                                         ? 1
-                                         : 0);
+    summary.SetAttribute("pending",
+                         result.Count(PointStatus::kPending) + result.Count(PointStatus::kStopped));
+    summary.SetAttribute(
+        "complete",
+        result.Count(PointStatus::kPending) + result.Count(PointStatus::kStopped) == 0 ? 1 : 0);
     summary.SetAttribute("ranks", result.ranks);
     summary.SetAttribute("jobs", result.jobs);
     summary.SetAttribute("threads_per_point", result.threads);
@@ -991,14 +1003,19 @@ SweepResult RunSweep(const Config& root, const SweepOptions& options) {
     Fail(root.Origin(), ": probes.count = ", s.compaction.probes.count,
          ": a sweep needs at least 2 probes per pass (SC_std_kPa is their standard error)");
   }
-  if (bed.bin.length < 2 * s.compaction.roller.diameter) {
-    Fail("bed.length_m = ", bed.bin.length, " m is too short for a roller of ",
-         s.compaction.roller.diameter, " m: the bed must be at least two roller diameters long");
+  {
+    const RollerOptions& roller = s.compaction.roller;
+    if (bed.bin.length - 0.5 * roller.diameter - roller.ExitGap() < roller.diameter) {
+      Fail("bed.length_m = ", bed.bin.length, " m is too short for a roller of ", roller.diameter,
+           " m stopping ", roller.ExitGap(),
+           " m before the far wall (roller.exit_gap_m): the bed "
+           "must be at least 1.5 roller diameters + exit_gap_m long");
+    }
   }
   for (double h : s.grid.depths_mm) {
     if (h * 1e-3 >= bed.bin.depth) {
-      Fail(root.Origin(), ": sweep.depths_mm: ", h, " mm is deeper than the bed (bed.depth_m = ",
-           bed.bin.depth, " m)");
+      Fail(root.Origin(), ": sweep.depths_mm: ", h,
+           " mm is deeper than the bed (bed.depth_m = ", bed.bin.depth, " m)");
     }
   }
   s.full_yaml = root.Dump();
@@ -1045,9 +1062,10 @@ SweepResult RunOnRanks(const Mpi& mpi, Setup& s, const SweepOptions& options,
       result.points.push_back(p);
     }
   }
-  std::sort(result.points.begin(), result.points.end(), [](const SweepPoint& a, const SweepPoint& b) {
-    return a.speed_mps != b.speed_mps ? a.speed_mps < b.speed_mps : a.depth_mm < b.depth_mm;
-  });
+  std::sort(
+      result.points.begin(), result.points.end(), [](const SweepPoint& a, const SweepPoint& b) {
+        return a.speed_mps != b.speed_mps ? a.speed_mps < b.speed_mps : a.depth_mm < b.depth_mm;
+      });
 
   // Rank 0 prepares the folder and the bed; every rank learns the outcome.
   Prepared prep;
@@ -1128,8 +1146,7 @@ SweepResult RunOnRanks(const Mpi& mpi, Setup& s, const SweepOptions& options,
                  result.points);
   const std::vector<int> stopped = mpi.AllGather(result.interrupted ? 1 : 0);
   result.interrupted = std::any_of(stopped.begin(), stopped.end(), [](int x) { return x != 0; });
-  result.wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (mpi.rank() == 0) {
     WriteMerged(s, prep, result);
     log::Info("sweep: ", result.Describe());

@@ -31,22 +31,41 @@ ContactWindow DetectContactWindow(std::span<const double> t, std::span<const dou
   std::vector<double> core(f.begin() + q1, f.begin() + q3 + 1);
   ContactWindow w;
   w.level = Quantile(core, 0.5);
-  std::vector<double> dev(core.size());
-  for (std::size_t i = 0; i < core.size(); ++i) dev[i] = std::abs(core[i] - w.level);
-  const double spread = 1.4826 * Quantile(dev, 0.5);
   const double dt = (t[n - 1] - t[0]) / (n - 1);
   const int half = std::max(0, static_cast<int>(std::lround(0.5 * o.smooth_s / dt)));
-  const double band = std::max(o.band_sigmas * spread / std::sqrt(2.0 * half + 1),
-                               o.band_fraction * std::abs(w.level));
-  auto smoothed = [&](int i) {
-    const int a = std::max(i0, i - half), b = std::min(i3, i + half);
+  // Centred over the whole record: next to t0 and t3 the average takes in the samples before the
+  // contact and after it, so the smoothed force leaves the band half a window inside them.
+  std::vector<double> smooth(n, 0.0);
+  for (int i = i0; i <= i3; ++i) {
+    const int a = std::max(0, i - half), b = std::min(n - 1, i + half);
     double s = 0;
     for (int k = a; k <= b; ++k) s += f[k];
-    return s / (b - a + 1);
+    smooth[i] = s / (b - a + 1);
+  }
+  // The spread of the smoothed force about the level in the middle half: for white noise of
+  // standard deviation s it is s / sqrt(2 half + 1); a force that wanders on the time scale of
+  // the clods (correlated noise) keeps its full wander.
+  std::vector<double> dev;
+  for (int i = q1; i <= q3; ++i) dev.push_back(std::abs(smooth[i] - w.level));
+  const double spread = 1.4826 * Quantile(dev, 0.5);
+  const double band = std::max(o.band_sigmas * spread, o.band_fraction * std::abs(w.level));
+  // In the band and staying there for `dwell` samples: a ramp that only passes through the band
+  // (an entry overshoot, the drop at the exit) is not yet the steady part.
+  const int dwell = std::max(3, 2 * half + 1);
+  std::vector<char> inside(n, 0);
+  for (int i = i0; i <= i3; ++i) inside[i] = std::abs(smooth[i] - w.level) <= band;
+  auto stays = [&](int i, int step) {
+    for (int k = 0; k < dwell; ++k) {
+      const int j = i + step * k;
+      if (j < i0 || j > i3 || !inside[j]) return false;
+    }
+    return true;
   };
-  int i1 = i0, i2 = i3;
-  while (i1 < i3 && std::abs(smoothed(i1) - w.level) > band) ++i1;
-  while (i2 > i1 && std::abs(smoothed(i2) - w.level) > band) --i2;
+  // A smoothed value whose window reaches outside [t0, t3] is not steady contact: the window
+  // starts at least half a smoothing window after t0 and ends as much before t3.
+  int i1 = std::min(i3, i0 + half), i2 = std::max(i0, i3 - half);
+  while (i1 < i3 && !stays(i1, +1)) ++i1;
+  while (i2 > i1 && !stays(i2, -1)) --i2;
   if (i2 - i1 < 2) {
     Fail("contact window: no steady part between t = ", t[i0], " s and ", t[i3],
          " s (make the bed longer or the pass slower)");

@@ -5,11 +5,17 @@
 // Detection, from the signal alone:
 //   1. the contact period [t0, t3]: the first and last samples above `onset_fraction` of the
 //      95th percentile of the force;
-//   2. the steady level m: the median of the middle half of the contact period, and its spread
-//      s = 1.4826 * MAD there (the standard deviation of a normal signal);
-//   3. with the force smoothed by a centred moving average of `smooth_s`, t1 is the first time
-//      after t0 and t2 the last time before t3 at which the smoothed force is within
-//      band = max(band_sigmas * s / sqrt(samples per window), band_fraction * m) of m;
+//   2. the steady level m: the median of the force over the middle half of the contact period;
+//   3. with the force smoothed by a centred moving average of `smooth_s`, and s = 1.4826 * MAD
+//      of the smoothed force about m over the middle half (its standard deviation for a normal
+//      signal; s / sqrt(samples per window) of the raw one for white noise), t1 is the first
+//      time after t0 at which the smoothed force is within
+//      band = max(band_sigmas * s, band_fraction * m) of m and stays
+//      there for the next max(3, samples per window) samples; t2, likewise, the last time
+//      before t3 at which it is in the band and has been for as many samples before. A ramp
+//      that only passes through the band (an overshoot on entry) does not start the window,
+//      and t1 >= t0 + smooth_s / 2, t2 <= t3 - smooth_s / 2 (a smoothed value whose average
+//      reaches outside the contact period does not count);
 //   4. Fn0 = mean of the raw force over [t1, t2], with its standard deviation.
 // Throws seedbed::Error when no window is found (a pass too short for a steady part).
 #pragma once
