@@ -191,9 +191,9 @@ constexpr Column kColumns[] = {
     {"sphere_steps_per_s", &SweepRow::sphere_steps_per_s, "1/s"},
 };
 
-// The CSV: the five columns of issue 4 and the fit's optional Fn0 uncertainty.
-constexpr const char* kCsvColumns[] = {"speed_mps", "depth_mm",   "Fn0_N",
-                                       "SC_kPa",    "SC_std_kPa", "Fn0_std_N"};
+// The CSV: exactly the five columns of issue 4 (the fit's input; its Fn0 weights, Fn0_std_N,
+// are in the HDF5 file's /results only).
+constexpr const char* kCsvColumns[] = {"speed_mps", "depth_mm", "Fn0_N", "SC_kPa", "SC_std_kPa"};
 
 double RowValue(const SweepRow& row, std::string_view name) {
   for (const Column& c : kColumns) {
@@ -735,46 +735,52 @@ Prepared Prepare(const Setup& s, const SweepOptions& options) {
       Fail(paths.config, ": the sweep in ", paths.points_dir,
            " was started with another config (only the `sweep` grid may change on --resume): ", d);
     }
-  } else {
-    fs::create_directories(paths.points_dir);
-    WriteText(paths.config, s.worker_yaml);
   }
 
   Prepared prep;
   prep.bed = paths.bed;
   const Config worker = Config::FromString(s.worker_yaml, {}, paths.config);
-  if (options.bed.empty()) {
-    if (!fs::exists(paths.bed)) {
-      log::Info("sweep: making the bed ", paths.bed);
-      MakeBed(worker, paths.bed, /*resume=*/true);
-      if (!fs::exists(paths.bed)) {
-        prep.stopped = true;
-        return prep;
-      }
-    }
-  } else if (!fs::exists(options.bed)) {
+  if (!options.bed.empty() && !fs::exists(options.bed)) {
     Fail("--bed ", options.bed, ": no such file");
   }
-  CheckBedMatchesConfig(prep.bed, worker);
-  prep.report = ReadBedReport(prep.bed);
-  // The points of a resumed sweep must come from the same bed.
-  const std::string identity = BedIdentity(prep.bed);
   const std::string record = (fs::path(paths.points_dir) / "bed.txt").string();
-  if (fs::exists(record)) {
-    const std::string stored = ReadText(record);
-    if (stored != identity) {
-      Fail(paths.points_dir, ": the sweep was started from another bed (", record, ": ", stored,
-           "; now ", identity, ")");
+  // Bed, grid and earlier points agree: checked before anything is written, so that bad input
+  // leaves no points folder behind.
+  auto check_bed = [&] {
+    CheckBedMatchesConfig(prep.bed, worker);
+    prep.report = ReadBedReport(prep.bed);
+    if (fs::exists(record)) {
+      const std::string stored = ReadText(record);
+      const std::string identity = BedIdentity(prep.bed);
+      if (stored != identity) {
+        Fail(paths.points_dir, ": the sweep was started from another bed (", record, ": ", stored,
+             "; now ", identity, ")");
+      }
     }
-  } else {
-    WriteText(record, identity);
-  }
-  for (double h : s.grid.depths_mm) {
-    if (h * 1e-3 >= prep.report.surface_height) {
-      Fail("sweep.depths_mm: ", h, " mm is deeper than the bed ", prep.bed, " (its surface is ",
-           prep.report.surface_height * 1e3, " mm above the floor)");
+    for (double h : s.grid.depths_mm) {
+      if (h * 1e-3 >= prep.report.surface_height) {
+        Fail("sweep.depths_mm: ", h, " mm is deeper than the bed ", prep.bed, " (its surface is ",
+             prep.report.surface_height * 1e3, " mm above the floor)");
+      }
     }
+  };
+  const bool have_bed = fs::exists(prep.bed);
+  if (have_bed) check_bed();
+  if (!fs::exists(paths.config)) {
+    fs::create_directories(paths.points_dir);
+    WriteText(paths.config, s.worker_yaml);
   }
+  if (!have_bed) {
+    log::Info("sweep: making the bed ", paths.bed);
+    MakeBed(worker, paths.bed, /*resume=*/true);
+    if (!fs::exists(paths.bed)) {
+      prep.stopped = true;
+      return prep;
+    }
+    check_bed();
+  }
+  // The points of a resumed sweep must come from the same bed.
+  if (!fs::exists(record)) WriteText(record, BedIdentity(prep.bed));
   return prep;
 }
 
@@ -937,8 +943,8 @@ void WriteMerged(const Setup& s, const Prepared& prep, const SweepResult& result
   }
   io::CsvWriter csv(s.paths.csv, header,
                     {StrCat("seedbed ", kVersion, " sweep, merged file ", s.paths.out),
-                     "SC_std_kPa, Fn0_std_N: standard errors (1-sigma uncertainties) of SC_kPa and "
-                     "Fn0_N; docs/scenario.md"});
+                     "SC_std_kPa: standard error (1-sigma uncertainty) of SC_kPa; the Fn0 standard "
+                     "errors (Fn0_std_N) are in the HDF5 file; docs/scenario.md"});
   for (const SweepPoint* p : done) {
     std::vector<double> row;
     for (const auto& c : header) row.push_back(RowValue(p->row, c));

@@ -10,7 +10,7 @@
 //   DIR/NAME.h5           the merged results (layout in docs/scenario.md; /results is the input
 //                         of `seedbed fit`, docs/fit.md), written atomically at the end, also
 //                         when the sweep was stopped (then with the points finished so far)
-//   DIR/NAME.csv          speed_mps,depth_mm,Fn0_N,SC_kPa,SC_std_kPa,Fn0_std_N
+//   DIR/NAME.csv          speed_mps,depth_mm,Fn0_N,SC_kPa,SC_std_kPa (exactly these columns)
 //   DIR/NAME_bed.h5       the bed, made first with MakeBed when no --bed is given
 //   DIR/NAME_points/      config.yaml: the resolved config every point runs (the sweep's minus
 //                         its `sweep` section); per point <h40mm_v1mps>.h5, the pass as

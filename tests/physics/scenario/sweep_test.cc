@@ -117,6 +117,8 @@ TEST(Sweep, MergedFileHoldsExactlyTheDocumentedDatasets) {
   }
 }
 
+// The CSV has exactly the five columns of issue 4; the HDF5 file gives the fit the same values
+// and, in addition, the Fn0 standard errors.
 TEST(Sweep, CsvAndHdf5GiveTheFitTheSameSweep) {
   const SweepResult r = TinySweep();
   const calibration::Sweep h5 = calibration::ReadSweepH5(r.paths.out);
@@ -127,13 +129,19 @@ TEST(Sweep, CsvAndHdf5GiveTheFitTheSameSweep) {
   EXPECT_EQ(h5.fn0_N, csv.fn0_N);
   EXPECT_EQ(h5.sc_kPa, csv.sc_kPa);
   EXPECT_EQ(h5.sc_std_kPa, csv.sc_std_kPa);
-  EXPECT_EQ(h5.fn0_std_N, csv.fn0_std_N);
   ASSERT_EQ(h5.sc_std_kPa.size(), 3u);
   ASSERT_EQ(h5.fn0_std_N.size(), 3u);
-  const std::string header = ReadFile(r.paths.csv);
-  EXPECT_NE(header.find("\nspeed_mps,depth_mm,Fn0_N,SC_kPa,SC_std_kPa,Fn0_std_N\n"),
-            std::string::npos)
-      << header;
+  EXPECT_TRUE(csv.fn0_std_N.empty());
+  const std::string text = ReadFile(r.paths.csv);
+  std::istringstream lines(text);
+  std::string line, header;
+  while (std::getline(lines, line)) {
+    if (!line.empty() && line[0] != '#') {
+      header = line;
+      break;
+    }
+  }
+  EXPECT_EQ(header, "speed_mps,depth_mm,Fn0_N,SC_kPa,SC_std_kPa") << text;
   for (std::size_t i = 0; i < 3; ++i) {
     // The fit's sigma is the uncertainty of the value: the standard errors.
     EXPECT_EQ(h5.sc_std_kPa[i], r.points[i].row.SC_std_kPa);
@@ -161,7 +169,7 @@ TEST(Sweep, ResumeSkipsFinishedPointsAndRecordsAFailingPoint) {
   ASSERT_EQ(grown.points.size(), 4u);
   EXPECT_EQ(grown.Count(PointStatus::kDone), 3);
   ASSERT_EQ(grown.Count(PointStatus::kFailed), 1);
-  const SweepPoint& bad = grown.points[1];  // ascending depth: 10, 25, ...
+  const SweepPoint& bad = grown.points[2];  // ascending depth: 10, 20, 25, 30
   EXPECT_EQ(bad.depth_mm, 25);
   EXPECT_EQ(bad.status, PointStatus::kFailed);
   EXPECT_TRUE(bad.ran);
@@ -174,8 +182,8 @@ TEST(Sweep, ResumeSkipsFinishedPointsAndRecordsAFailingPoint) {
   }
   io::H5File f = io::H5File::OpenRead(o.out);
   EXPECT_EQ(f.OpenGroup("points").ReadStrings("status"),
-            (std::vector<std::string>{"done", "failed", "done", "done"}));
-  EXPECT_EQ(f.OpenGroup("points").ReadStrings("message")[1], bad.message);
+            (std::vector<std::string>{"done", "done", "failed", "done"}));
+  EXPECT_EQ(f.OpenGroup("points").ReadStrings("message")[2], bad.message);
   EXPECT_EQ(f.OpenGroup("results").ReadVector<double>("depth_mm"),
             (std::vector<double>{10, 20, 30}));
   EXPECT_EQ(f.OpenGroup("summary").Attribute<std::int64_t>("complete"), 1);
@@ -184,9 +192,9 @@ TEST(Sweep, ResumeSkipsFinishedPointsAndRecordsAFailingPoint) {
 
   // Resumed again, the failed point is skipped with its message (unless --retry-failed).
   const SweepResult skipped = RunSweep(TinyConfig(grid), o);
-  EXPECT_EQ(skipped.points[1].status, PointStatus::kFailed);
-  EXPECT_FALSE(skipped.points[1].ran);
-  EXPECT_EQ(skipped.points[1].message, bad.message);
+  EXPECT_EQ(skipped.points[2].status, PointStatus::kFailed);
+  EXPECT_FALSE(skipped.points[2].ran);
+  EXPECT_EQ(skipped.points[2].message, bad.message);
 }
 
 TEST(Sweep, AnEarlierSweepIsNeverOverwritten) {
