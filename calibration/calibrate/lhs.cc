@@ -38,7 +38,6 @@ class PhiP {
     return s;
   }
 
-
  private:
   const Eigen::MatrixXd& existing_;
   double p_;
@@ -65,6 +64,27 @@ Eigen::MatrixXd LatinHypercube(int n, int d, const LhsOptions& options,
   }
   if (n < 2) return x;  // a single point has its one stratum per coordinate
   PhiP phi(n, existing, options.p);
+  // Threshold accepting (the enhanced stochastic evolutionary search of Jin, Chen and Sudjianto
+  // 2005, simplified): a swap that makes phi_p worse by less than a threshold is kept too, so
+  // that the search leaves the local optima where every single swap is worse (greedy exchanges
+  // stall there, e.g. with existing points in a corner); the threshold falls geometrically to 0
+  // and the best design seen is the result.
+  auto total = [&] {
+    double s = 0;
+    for (int i = 0; i < n; ++i) s += phi.PointTerm(x, i);  // counts internal pairs twice
+    double ext = 0;
+    for (int i = 0; i < n; ++i) {
+      for (Eigen::Index j = 0; j < existing.rows(); ++j) {
+        ext += phi.Pair((x.row(i) - existing.row(j)).squaredNorm());
+      }
+    }
+    return 0.5 * (s - ext) + ext;
+  };
+  const double inv_p = 1 / options.p;
+  double sum = total();
+  Eigen::MatrixXd best = x;
+  double best_phi = std::pow(sum, inv_p);
+  const double t0 = 0.01 * best_phi;
   for (int t = 0; t < options.exchanges; ++t) {
     const int c = static_cast<int>(rng.Index(d));
     const int i = static_cast<int>(rng.Index(n));
@@ -74,8 +94,20 @@ Eigen::MatrixXd LatinHypercube(int n, int d, const LhsOptions& options,
     const double before = phi.PointTerm(x, i) + phi.PointTerm(x, j, i);
     std::swap(x(i, c), x(j, c));
     const double after = phi.PointTerm(x, i) + phi.PointTerm(x, j, i);
-    if (!(after < before)) std::swap(x(i, c), x(j, c));
+    const double phi_old = std::pow(sum, inv_p);
+    const double phi_new = std::pow(std::max(sum + after - before, 0.0), inv_p);
+    const double progress = static_cast<double>(t) / options.exchanges;
+    const double threshold = t0 * std::pow(1e-3, progress) * (1 - progress);
+    if (phi_new - phi_old <= threshold * rng.Uniform(0, 1)) {
+      sum += after - before;
+      if (t % 64 == 0) sum = total();  // no drift from the running sum
+      const double now = std::pow(sum, inv_p);
+      if (now < best_phi) best_phi = now, best = x;
+    } else {
+      std::swap(x(i, c), x(j, c));
+    }
   }
+  x = best;
   return x;
 }
 

@@ -4,9 +4,12 @@
 // A design of n points has, in every coordinate, exactly one point in each of the n strata
 // [k/n, (k+1)/n), at the stratum's centre (k + 1/2)/n. It starts from one random permutation per
 // coordinate and is then improved by exchanges: swap the values of two points in one
-// coordinate (which keeps the Latin property) and keep the swap when it lowers the
-// Morris-Mitchell criterion phi_p = (sum over pairs d_ij^-p)^(1/p), which for large p orders
-// designs as their smallest distance does, breaking ties by the next smallest. Points of an
+// coordinate (which keeps the Latin property), judged by the Morris-Mitchell criterion
+// phi_p = (sum over pairs d_ij^-p)^(1/p), which for large p orders designs as their smallest
+// distance does, breaking ties by the next smallest. A swap that lowers phi_p is kept, and so is
+// one that raises it by less than a threshold that falls to 0 over the exchanges (threshold
+// accepting, after Jin, Chen and Sudjianto 2005), so that the search does not stall in the first
+// local optimum; the result is the best design seen. Points of an
 // earlier design (`existing`, e.g. the runs already made when refining) take part in the
 // distances, so a new design fills the gaps they leave. Same seed, same design.
 #pragma once
