@@ -78,8 +78,15 @@ std::string Fmt(double v) {
 
 class QuadraticSurface final : public Surrogate {
  public:
-  QuadraticSurface(int d, double mean, double scale, Eigen::VectorXd beta, double ridge, double rms)
-      : d_(d), mean_(mean), scale_(scale), beta_(std::move(beta)), ridge_(ridge), rms_(rms) {}
+  QuadraticSurface(int d, double mean, double scale, Eigen::VectorXd beta, double ridge,
+                   double relative_ridge, double rms)
+      : d_(d),
+        mean_(mean),
+        scale_(scale),
+        beta_(std::move(beta)),
+        ridge_(ridge),
+        relative_ridge_(relative_ridge),
+        rms_(rms) {}
 
   static Eigen::VectorXd Features(const Eigen::VectorXd& u) {
     const int d = static_cast<int>(u.size());
@@ -119,13 +126,13 @@ class QuadraticSurface final : public Surrogate {
   double PredictiveStd(const Eigen::VectorXd&) const override { return loo_.rmse; }
 
   std::string Describe() const override {
-    return StrCat("quadratic, ", beta_.size(), " coefficients, ridge ", Fmt(ridge_),
+    return StrCat("quadratic, ", beta_.size(), " coefficients, ridge ", Fmt(relative_ridge_),
                   ", residual rms ", Fmt(rms_));
   }
 
   std::vector<std::pair<std::string, Eigen::VectorXd>> Settings() const override {
-    Eigen::VectorXd ridge(1);
-    ridge << ridge_;
+    Eigen::VectorXd ridge(2);
+    ridge << ridge_, relative_ridge_;
     return {{"coefficients", beta_ * scale_}, {"ridge", ridge}};
   }
 
@@ -138,7 +145,7 @@ class QuadraticSurface final : public Surrogate {
   int d_;
   double mean_, scale_;
   Eigen::VectorXd beta_;  // in standardised units
-  double ridge_, rms_;
+  double ridge_, relative_ridge_, rms_;
 };
 
 // ---- Gaussian process ---------------------------------------------------------------------
@@ -215,7 +222,8 @@ class NegLogLikelihood final : public ceres::FirstOrderFunction {
     if (!std::isfinite(*cost)) return false;
     if (gradient) {
       // d NLL / d p = 1/2 tr((K^-1 - alpha alpha') dK/dp)
-      const Eigen::MatrixXd w = llt.solve(Eigen::MatrixXd::Identity(n, n)) - alpha * alpha.transpose();
+      const Eigen::MatrixXd w =
+          llt.solve(Eigen::MatrixXd::Identity(n, n)) - alpha * alpha.transpose();
       for (int m = 0; m < d; ++m) {
         const double inv_l2 = 1 / (h.length(m) * h.length(m));
         double g = 0;
@@ -320,7 +328,7 @@ class GaussianProcess final : public Surrogate {
 }  // namespace
 
 std::unique_ptr<Surrogate> FitQuadratic(const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
-                                        std::string_view label) {
+                                        std::string_view label, double ridge) {
   CheckData(x, y, label);
   const int d = static_cast<int>(x.cols());
   const Eigen::Index n = x.rows();
@@ -335,10 +343,16 @@ std::unique_ptr<Surrogate> FitQuadratic(const Eigen::MatrixXd& x, const Eigen::V
   Eigen::VectorXd best_beta;
   double best_press = std::numeric_limits<double>::infinity(), best_ridge = 0, best_trace = 0;
   Eigen::VectorXd best_loo;
-  for (int e = -12; e <= 3; ++e) {
-    const double ridge = base * std::pow(10.0, e);
+  // The ridge weights: a fixed one, or a grid relative to the mean diagonal of the Gram matrix.
+  std::vector<double> ridges;
+  if (ridge >= 0) {
+    ridges.push_back(ridge);
+  } else {
+    for (int e = -12; e <= 3; ++e) ridges.push_back(base * std::pow(10.0, e));
+  }
+  for (const double lambda : ridges) {
     Eigen::MatrixXd a = gram;
-    a.diagonal().tail(m - 1).array() += ridge;
+    a.diagonal().tail(m - 1).array() += lambda;
     a(0, 0) += 1e-14 * base;  // keeps a constant-free design solvable
     Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
     if (ldlt.info() != Eigen::Success) continue;
@@ -359,7 +373,7 @@ std::unique_ptr<Surrogate> FitQuadratic(const Eigen::MatrixXd& x, const Eigen::V
       press += loo(i) * loo(i);
     }
     if (ok && press < best_press) {
-      best_press = press, best_ridge = ridge, best_beta = beta, best_loo = loo, best_trace = trace;
+      best_press = press, best_ridge = lambda, best_beta = beta, best_loo = loo, best_trace = trace;
     }
   }
   if (!std::isfinite(best_press)) {
@@ -367,8 +381,8 @@ std::unique_ptr<Surrogate> FitQuadratic(const Eigen::MatrixXd& x, const Eigen::V
   }
   const double ssr = (s.z - phi * best_beta).squaredNorm();
   const double dof = static_cast<double>(n) - best_trace;
-  auto q = std::make_unique<QuadraticSurface>(d, s.mean, s.scale, best_beta, best_ridge / base,
-                                              std::sqrt(ssr / n) * s.scale);
+  auto q = std::make_unique<QuadraticSurface>(d, s.mean, s.scale, best_beta, best_ridge,
+                                              best_ridge / base, std::sqrt(ssr / n) * s.scale);
   CrossValidation cv = MakeCrossValidation(best_loo * s.scale, y);
   const double noise = dof > 0.5 ? std::sqrt(ssr / dof) * s.scale : cv.rmse;
   q->SetQuality(std::move(cv), noise);

@@ -47,9 +47,9 @@ class ObservationModel {
 };
 
 struct CrossValidation {
-  double rmse = 0;       // sqrt(mean LOO residual^2), in the observation's unit
-  double q2 = 0;         // 1 - PRESS / sum (y - mean)^2; 1 is perfect, <= 0 no better than mean
-  double max_abs = 0;    // largest |LOO residual|
+  double rmse = 0;     // sqrt(mean LOO residual^2), in the observation's unit
+  double q2 = 0;       // 1 - PRESS / sum (y - mean)^2; 1 is perfect, <= 0 no better than mean
+  double max_abs = 0;  // largest |LOO residual|
   Eigen::VectorXd residuals;  // y_i - prediction without run i
 };
 
@@ -78,9 +78,13 @@ struct SurrogateOptions {
   std::uint64_t seed = 1;
 };
 
-// x: n x d in [0, 1]^d, y: n values. `label` starts error messages.
+// x: n x d in [0, 1]^d, y: n values. `label` starts error messages. `ridge` >= 0 fixes the
+// ridge weight lambda (absolute: the penalty lambda |beta|^2 on the coefficients of the
+// standardised values, which is the same as on the values themselves since the constant is not
+// penalised); the default (< 0) chooses it by leave-one-out error. Settings() reports "ridge" as
+// [lambda, lambda relative to the mean diagonal of the Gram matrix].
 std::unique_ptr<Surrogate> FitQuadratic(const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
-                                        std::string_view label);
+                                        std::string_view label, double ridge = -1);
 std::unique_ptr<Surrogate> FitGaussianProcess(const Eigen::MatrixXd& x, const Eigen::VectorXd& y,
                                               std::string_view label,
                                               const SurrogateOptions& options = {});

@@ -57,12 +57,19 @@ TEST(QuadraticSurrogate, ExactOnAQuadraticWithZeroLooError) {
 }
 
 TEST(QuadraticSurrogate, LooResidualsEqualRefitsWithoutEachRun) {
-  // The closed form e_i / (1 - H_ii) is the residual of a refit without run i at the same ridge;
-  // the refits pick their own ridge, which on this smooth cubic is as small, so they agree.
+  // The closed form e_i / (1 - H_ii) is exactly the residual of a refit without run i at the
+  // same ridge. Refits that choose their own ridge by cross-validation may pick another one (the
+  // data differ), so they agree only in total.
   const auto cubic = [](const Eigen::VectorXd& u) { return std::pow(u(0), 3) + u(1) * u(0); };
   const Eigen::MatrixXd x = LatinHypercube(14, 2, {.seed = 4});
   const Eigen::VectorXd y = Sample(x, cubic);
   const auto s = FitQuadratic(x, y, "cubic");
+  double lambda = -1;
+  for (const auto& [name, value] : s->Settings()) {
+    if (name == "ridge") lambda = value(0);
+  }
+  ASSERT_GE(lambda, 0);
+  double own_press = 0;
   for (Eigen::Index i = 0; i < x.rows(); ++i) {
     Eigen::MatrixXd xi(x.rows() - 1, 2);
     Eigen::VectorXd yi(x.rows() - 1);
@@ -71,10 +78,14 @@ TEST(QuadraticSurrogate, LooResidualsEqualRefitsWithoutEachRun) {
       xi.row(k) = x.row(r);
       yi(k++) = y(r);
     }
-    const auto refit = FitQuadratic(xi, yi, "refit");
+    const auto refit = FitQuadratic(xi, yi, "refit", lambda);
     const double residual = y(i) - refit->Value(x.row(i).transpose());
-    EXPECT_NEAR(s->Loo().residuals(i), residual, 0.02 * (1 + std::abs(residual))) << i;
+    EXPECT_NEAR(s->Loo().residuals(i), residual, 1e-8 * (1 + std::abs(residual))) << i;
+    const double own = y(i) - FitQuadratic(xi, yi, "own ridge")->Value(x.row(i).transpose());
+    own_press += own * own;
   }
+  const double own_rmse = std::sqrt(own_press / x.rows());
+  EXPECT_NEAR(s->Loo().rmse, own_rmse, 0.5 * own_rmse);
 }
 
 TEST(QuadraticSurrogate, NoiseEstimateAndRidgeWithFewRuns) {
