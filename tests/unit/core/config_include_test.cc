@@ -38,7 +38,11 @@ TEST(ConfigInclude, IncludingFileWinsAndMappingsMergeKeyByKey) {
   Config soil = c.Child("materials").Child("soil");
   EXPECT_DOUBLE_EQ(soil.Require<double>("shear_modulus"), 2.0e6);  // the including file wins
   EXPECT_DOUBLE_EQ(soil.Require<double>("density"), 2600);         // merged from the include
-  EXPECT_DOUBLE_EQ(c.Child("contact").List("pairs").Element(0).Require<double>("friction"), 0.5);
+  // Lists are not merged: the included pair arrives whole (both of its keys).
+  Config pair = c.Child("contact").List("pairs").Element(0);
+  EXPECT_DOUBLE_EQ(pair.Require<double>("friction"), 0.5);
+  EXPECT_EQ(pair.Require<std::vector<std::string>>("materials"),
+            (std::vector<std::string>{"soil", "soil"}));
   EXPECT_EQ(c.Require<int>("seed"), 3);
   EXPECT_FALSE(c.Has("include"));
   EXPECT_EQ(c.Dump().find("include"), std::string::npos);
@@ -77,8 +81,9 @@ TEST(ConfigInclude, OverridesApplyAfterTheMerge) {
   Write(dir.File("run.yaml"), "include: material.yaml\n");
   Config c = Config::LoadFile(dir.File("run.yaml"), {"materials.soil.shear_modulus=3.0e6"});
   EXPECT_DOUBLE_EQ(c.Child("materials").Child("soil").Require<double>("shear_modulus"), 3.0e6);
-  EXPECT_NE(ErrorOf([&] { Config::LoadFile(dir.File("run.yaml"), {"include=[x.yaml]"}); })
-                .find("includes are read from config files"),
+  EXPECT_NE(ErrorOf([&] {
+              Config::LoadFile(dir.File("run.yaml"), {"include=[x.yaml]"});
+            }).find("includes are read from config files"),
             std::string::npos);
 }
 
@@ -105,8 +110,9 @@ TEST(ConfigInclude, MessagesNameTheFileTheKeyCameFrom) {
 TEST(ConfigInclude, BadIncludesAreErrorsNamingTheIncludingFile) {
   TempDir dir;
   Write(dir.File("missing.yaml"), "include: nowhere.yaml\n");
-  EXPECT_NE(ErrorOf([&] { Config::LoadFile(dir.File("missing.yaml")); })
-                .find("missing.yaml: include: cannot open 'nowhere.yaml'"),
+  EXPECT_NE(ErrorOf([&] {
+              Config::LoadFile(dir.File("missing.yaml"));
+            }).find("missing.yaml: include: cannot open 'nowhere.yaml'"),
             std::string::npos);
   Write(dir.File("a.yaml"), "include: b.yaml\n");
   Write(dir.File("b.yaml"), "include: a.yaml\n");
@@ -117,17 +123,20 @@ TEST(ConfigInclude, BadIncludesAreErrorsNamingTheIncludingFile) {
             std::string::npos);
   Write(dir.File("syntax.yaml"), "a: [1, 2\n");
   Write(dir.File("top.yaml"), "include: syntax.yaml\n");
-  EXPECT_NE(ErrorOf([&] { Config::LoadFile(dir.File("top.yaml")); })
-                .find("syntax.yaml: YAML syntax error at line"),
+  EXPECT_NE(ErrorOf([&] {
+              Config::LoadFile(dir.File("top.yaml"));
+            }).find("syntax.yaml: YAML syntax error at line"),
             std::string::npos);
   Write(dir.File("list.yaml"), "- 1\n- 2\n");
   Write(dir.File("top2.yaml"), "include: [list.yaml]\n");
-  EXPECT_NE(ErrorOf([&] { Config::LoadFile(dir.File("top2.yaml")); })
-                .find("list.yaml: the document must be a mapping"),
+  EXPECT_NE(ErrorOf([&] {
+              Config::LoadFile(dir.File("top2.yaml"));
+            }).find("list.yaml: the document must be a mapping"),
             std::string::npos);
   Write(dir.File("top3.yaml"), "include: {a: 1}\n");
-  EXPECT_NE(ErrorOf([&] { Config::LoadFile(dir.File("top3.yaml")); })
-                .find("top3.yaml: include: must be a file name or a list of file names"),
+  EXPECT_NE(ErrorOf([&] {
+              Config::LoadFile(dir.File("top3.yaml"));
+            }).find("top3.yaml: include: must be a file name or a list of file names"),
             std::string::npos);
 }
 
