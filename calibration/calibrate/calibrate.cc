@@ -84,12 +84,13 @@ class Driver {
   std::vector<RoundRecord> rounds_;
   CalibrationResult result_;
   std::string status_ = "running";
+  int started_runs_ = 0;  // DEM runs whose bed this invocation started
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
 };
 
 int Driver::RunsUsed() const {
-  return static_cast<int>(std::count_if(points_.begin(), points_.end(),
-                                        [](const PointRecord& q) { return q.status != "pending"; }));
+  return static_cast<int>(std::count_if(
+      points_.begin(), points_.end(), [](const PointRecord& q) { return q.status != "pending"; }));
 }
 
 std::string Driver::PointDir(const PointRecord& point) const {
@@ -113,8 +114,8 @@ DemJob Driver::PassJob(const PointRecord& point, std::size_t pass) const {
   j.config = p_.scenario_path;
   j.overrides = p_.RunOverrides(point.theta);
   j.bed = PointDir(point) + "/bed.h5";
-  const std::string stem =
-      StrCat(PointDir(point), "/v", Fmt(passes_[pass].speed_mps), "_h", Fmt(passes_[pass].depth_mm));
+  const std::string stem = StrCat(PointDir(point), "/v", Fmt(passes_[pass].speed_mps), "_h",
+                                  Fmt(passes_[pass].depth_mm));
   j.out = stem + ".h5";
   j.log = stem + ".log";
   j.speed_mps = passes_[pass].speed_mps;
@@ -147,6 +148,9 @@ int Driver::AddPoint(const Eigen::VectorXd& u, int round, const std::string& rol
       point.observations = c.observations;
       point.setpoint_depth_mm = c.setpoint_depth_mm;
       point.wall_s = c.wall_s;
+      // The DEM results are what is reused; the observations follow from them again (the
+      // measured set points may have changed since).
+      if (point.Done() && point.passes.size() == passes_.size()) Observe(point);
       break;
     }
   }
@@ -278,8 +282,7 @@ bool Driver::RunPending() {
     }
   }
   log::Info("calibrate: ", todo.size(), " DEM run", todo.size() == 1 ? "" : "s", " (a bed and ",
-            passes_.size(), " pass", passes_.size() == 1 ? "" : "es", " each) on ",
-            ex_.Describe());
+            passes_.size(), " pass", passes_.size() == 1 ? "" : "es", " each) on ", ex_.Describe());
   Progress progress("calibrate", total_jobs, "jobs", 30);
   progress.Update(done_jobs);
   struct Ticket {
@@ -302,7 +305,8 @@ bool Driver::RunPending() {
         pick_pass = static_cast<int>(it - ps.begin());
         break;
       }
-      if (pick < 0) {
+      const bool may_start = options_.max_new_runs < 0 || started_runs_ < options_.max_new_runs;
+      if (pick < 0 && may_start) {
         for (int i : todo) {
           if (points_[i].status == "pending" && bed_state[i] == kToDo) {
             pick = i;
@@ -313,12 +317,13 @@ bool Driver::RunPending() {
       if (pick < 0) break;
       if (pick_pass < 0) {
         bed_state[pick] = kRunning;
+        ++started_runs_;
       } else {
         pass_state[pick][pick_pass] = kRunning;
       }
       tickets[next_ticket] = {pick, pick_pass};
-      ex_.Start(next_ticket++, pick_pass < 0 ? BedJob(points_[pick])
-                                             : PassJob(points_[pick], pick_pass));
+      ex_.Start(next_ticket++,
+                pick_pass < 0 ? BedJob(points_[pick]) : PassJob(points_[pick], pick_pass));
     }
     if (ex_.Running() == 0) break;
     const auto [ticket, outcome] = ex_.Wait();
@@ -347,9 +352,8 @@ bool Driver::RunPending() {
       fail(t.point, e.what());
     }
   }
-  const bool complete = std::none_of(todo.begin(), todo.end(), [&](int i) {
-    return points_[i].status == "pending";
-  });
+  const bool complete =
+      std::none_of(todo.begin(), todo.end(), [&](int i) { return points_[i].status == "pending"; });
   progress.Finish(complete ? "" : "stopped");
   return complete;
 }
@@ -370,7 +374,8 @@ std::vector<std::unique_ptr<Surrogate>> Driver::FitSurrogates(RoundRecord* round
   for (int k = 0; k < no; ++k) {
     SurrogateOptions o = p_.surrogate;
     o.seed = p_.design.seed + static_cast<std::uint64_t>(k);
-    s.push_back(FitSurrogate(x, y.col(k), p_.measurements.Label(p_.measurements.observations[k]), o));
+    s.push_back(
+        FitSurrogate(x, y.col(k), p_.measurements.Label(p_.measurements.observations[k]), o));
   }
   if (round) {
     round->fitted_points = static_cast<int>(done.size());
@@ -398,7 +403,8 @@ LeastSquaresProblem MakeProblem(const Problem& p, const std::vector<std::unique_
   LeastSquaresProblem lsq;
   for (const auto& m : s) lsq.models.push_back(m.get());
   lsq.target.resize(p.NumObservations());
-  for (int k = 0; k < p.NumObservations(); ++k) lsq.target(k) = p.measurements.observations[k].value;
+  for (int k = 0; k < p.NumObservations(); ++k)
+    lsq.target(k) = p.measurements.observations[k].value;
   lsq.sigma = sigma;
   return lsq;
 }
@@ -408,7 +414,8 @@ void Driver::Optimise(RoundRecord& round, const std::vector<std::unique_ptr<Surr
   const LeastSquaresProblem lsq = MakeProblem(p_, s, round.sigma);
   // Starts: the previous optimum, the best runs so far, the centre, and a small design.
   std::vector<Eigen::VectorXd> starts;
-  if (!rounds_.empty() && rounds_.back().optimum_u.size()) starts.push_back(rounds_.back().optimum_u);
+  if (!rounds_.empty() && rounds_.back().optimum_u.size())
+    starts.push_back(rounds_.back().optimum_u);
   std::vector<std::pair<double, int>> ranked;
   for (std::size_t i = 0; i < points_.size(); ++i) {
     if (points_[i].Done()) ranked.push_back({Misfit(points_[i]), static_cast<int>(i)});
@@ -437,9 +444,11 @@ void Driver::Finalise() {
   int best = -1;
   for (std::size_t r = 0; r < rounds_.size(); ++r) {
     const double c = rounds_[r].chi2_confirmed;
-    if (std::isfinite(c) && (best < 0 || c < rounds_[best].chi2_confirmed)) best = static_cast<int>(r);
+    if (std::isfinite(c) && (best < 0 || c < rounds_[best].chi2_confirmed))
+      best = static_cast<int>(r);
   }
-  if (best < 0) Fail("calibrate: no confirmation run succeeded (see the failed runs in ", out_, ")");
+  if (best < 0)
+    Fail("calibrate: no confirmation run succeeded (see the failed runs in ", out_, ")");
   const RoundRecord& chosen = rounds_[best];
   CalibrationResult& res = result_;
   res.chosen_round = best;
@@ -456,8 +465,9 @@ void Driver::Finalise() {
     if (n > np) {
       res.covariance_scale = at.chi2 / (n - np);
     } else {
-      log::Warning("calibrate: as many observations as parameters: the covariance cannot be "
-                   "scaled by the residuals; it assumes the given (or relative) std");
+      log::Warning(
+          "calibrate: as many observations as parameters: the covariance cannot be "
+          "scaled by the residuals; it assumes the given (or relative) std");
     }
   }
   Eigen::MatrixXd cov_u = at.covariance * res.covariance_scale;
@@ -466,7 +476,8 @@ void Driver::Finalise() {
   for (int j = 0; j < np; ++j) {
     at_bound[j] = chosen.optimum_u(j) < 1e-6 || chosen.optimum_u(j) > 1 - 1e-6;
   }
-  res.identifiability = AnalyseIdentifiability(p_.params, chosen.optimum_u, cov_u, fisher, at_bound);
+  res.identifiability =
+      AnalyseIdentifiability(p_.params, chosen.optimum_u, cov_u, fisher, at_bound);
   if (!at.covariance_message.empty()) res.identifiability.report += at.covariance_message + "\n";
   const PointRecord& confirm = points_[chosen.confirm_point];
   res.measured.resize(n);
@@ -480,11 +491,11 @@ void Driver::Finalise() {
   res.chi2 = Misfit(confirm);
   res.rms_relative =
       std::sqrt(((res.simulated - res.measured).array() / res.measured.array()).square().mean());
-  res.material_yaml = MaterialYaml(
-      p_, res.theta,
-      StrCat("Calibrated by `seedbed calibrate ", p_.config_path, "` (", out_, ")\nmisfit chi2 = ",
-             Fmt(res.chi2), " over ", n, " observations; round ", best, ", DEM run ",
-             res.chosen_point, "\n"));
+  res.material_yaml =
+      MaterialYaml(p_, res.theta,
+                   StrCat("Calibrated by `seedbed calibrate ", p_.config_path, "` (", out_,
+                          ")\nmisfit chi2 = ", Fmt(res.chi2), " over ", n, " observations; round ",
+                          best, ", DEM run ", res.chosen_point, "\n"));
 }
 
 void Driver::Save() {
@@ -569,8 +580,8 @@ CalibrationResult Driver::Run() {
       for (int j = 0; j < np; ++j) {
         theta += StrCat(j ? ", " : "", p_.params[j].name, " = ", Fmt(round.optimum_theta(j)));
       }
-      log::Info("calibrate: round ", round.index, " optimum on the surrogates: ", theta,
-                " (chi2 ", Fmt(round.chi2_surrogate), "); confirming with a DEM run");
+      log::Info("calibrate: round ", round.index, " optimum on the surrogates: ", theta, " (chi2 ",
+                Fmt(round.chi2_surrogate), "); confirming with a DEM run");
       round.confirm_point = AddPoint(round.optimum_u, round.index, "confirm");
       Save();
       continue;
@@ -589,8 +600,8 @@ CalibrationResult Driver::Run() {
     }
     const int remaining = p_.budget - static_cast<int>(points_.size());
     if (round.index > 0 && improvement < p_.refine.min_improvement) {
-      stop = StrCat("the confirmed misfit improved by ", Fmt(100 * improvement, 3),
-                    " % (< ", Fmt(100 * p_.refine.min_improvement, 3), " %)");
+      stop = StrCat("the confirmed misfit improved by ", Fmt(100 * improvement, 3), " % (< ",
+                    Fmt(100 * p_.refine.min_improvement, 3), " %)");
     } else if (round.index >= p_.refine.max_rounds) {
       stop = StrCat("refine.max_rounds = ", p_.refine.max_rounds, " reached");
     } else if (remaining < 2) {
@@ -631,8 +642,9 @@ CalibrationResult Driver::Run() {
       const Eigen::VectorXd u = next.box_lower + d.row(r).transpose().cwiseProduct(width);
       next.design_points.push_back(AddPoint(u, next.index, "design"));
     }
-    log::Info("calibrate: round ", next.index, ": ", m, " points around the optimum (box half-width ",
-              Fmt(100 * half, 3), " % of the range)");
+    log::Info("calibrate: round ", next.index, ": ", m,
+              " points around the optimum (box half-width ", Fmt(100 * half, 3),
+              " % of the range)");
     round = next;
     Save();
   }
@@ -664,15 +676,16 @@ std::string CalibrationResult::Summary(const Problem& p) const {
   const Identifiability& id = identifiability;
   s += StrCat("calibrated parameters (round ", chosen_round, ", DEM run ", chosen_point, "):\n");
   for (int j = 0; j < p.NumParams(); ++j) {
-    s += StrCat("  ", p.params[j].name, " = ", Fmt(theta(j)), " +- ", Fmt(id.std(j), 2),
-                p.params[j].unit.empty() ? "" : " " + p.params[j].unit, "  [", id.verdict[j],
-                "]\n");
+    s +=
+        StrCat("  ", p.params[j].name, " = ", Fmt(theta(j)), " +- ", Fmt(id.std(j), 2),
+               p.params[j].unit.empty() ? "" : " " + p.params[j].unit, "  [", id.verdict[j], "]\n");
   }
   if (id.correlation.size()) {
     s += "correlations:\n";
     for (int i = 0; i < p.NumParams(); ++i) {
       s += "  ";
-      for (int j = 0; j < p.NumParams(); ++j) s += StrCat(j ? " " : "", Fmt(id.correlation(i, j), 2));
+      for (int j = 0; j < p.NumParams(); ++j)
+        s += StrCat(j ? " " : "", Fmt(id.correlation(i, j), 2));
       s += StrCat("  ", p.params[i].name, "\n");
     }
   }
@@ -682,7 +695,11 @@ std::string CalibrationResult::Summary(const Problem& p) const {
                 "  ", Fmt(simulated(k)), "  ", Fmt(surrogate(k)), "  +-", Fmt(sigma(k), 3), "\n");
   }
   s += StrCat("misfit chi2 = ", Fmt(chi2), " over ", p.NumObservations(), " observations, rms ",
-              Fmt(100 * rms_relative, 3), " %", covariance_scale != 1 ? StrCat("; covariance scaled by chi2/(n-p) = ", Fmt(covariance_scale, 3)) : "", "\n");
+              Fmt(100 * rms_relative, 3), " %",
+              covariance_scale != 1
+                  ? StrCat("; covariance scaled by chi2/(n-p) = ", Fmt(covariance_scale, 3))
+                  : "",
+              "\n");
   s += StrCat("DEM runs: ", dem_runs, " (", FormatDuration(dem_wall_s), " of job time); wall time ",
               FormatDuration(wall_s), "\n");
   s += "identifiability:\n" + id.report;
@@ -713,7 +730,8 @@ std::string MaterialYaml(const Problem& problem, const Eigen::VectorXd& theta,
   std::size_t start = 0;
   while (start < header.size()) {
     const std::size_t end = header.find('\n', start);
-    text += "# " + header.substr(start, end == std::string::npos ? std::string::npos : end - start) + "\n";
+    text += "# " +
+            header.substr(start, end == std::string::npos ? std::string::npos : end - start) + "\n";
     if (end == std::string::npos) break;
     start = end + 1;
   }

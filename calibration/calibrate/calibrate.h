@@ -49,16 +49,16 @@ struct PassRecord {
 // One DEM run: a parameter point.
 struct PointRecord {
   int round = 0;
-  std::string role = "design";    // design | confirm
+  std::string role = "design";     // design | confirm
   std::string status = "pending";  // pending | done | failed
   std::string message;             // why it failed
   Eigen::VectorXd u, theta;
   double bed_surface_mm = 0, bed_solid_fraction = 0, bed_wall_s = 0;
   int clumps = 0;
-  std::vector<PassRecord> passes;   // in Measurements::Passes() order
-  Eigen::VectorXd observations;     // one per measurement observation
+  std::vector<PassRecord> passes;     // in Measurements::Passes() order
+  Eigen::VectorXd observations;       // one per measurement observation
   Eigen::VectorXd setpoint_depth_mm;  // per observation: the set point's depth (nan otherwise)
-  double wall_s = 0;                // sum of its jobs' wall times
+  double wall_s = 0;                  // sum of its jobs' wall times
   bool Done() const { return status == "done"; }
 };
 
@@ -73,7 +73,7 @@ struct RoundRecord {
   std::vector<int> design_points;        // point indices
   int fitted_points = 0;                 // runs the surrogates were fitted to
   std::vector<SurrogateSummary> surrogates;
-  Eigen::VectorXd sigma;                 // weights of the least squares
+  Eigen::VectorXd sigma;  // weights of the least squares
   Eigen::VectorXd optimum_u, optimum_theta, predicted;
   double chi2_surrogate = 0;
   int confirm_point = -1;
@@ -87,13 +87,13 @@ struct CalibrationResult {
   int chosen_point = -1;
   Eigen::VectorXd theta;
   Identifiability identifiability;
-  double covariance_scale = 1;  // chi2 / (n - p) when scaled
+  double covariance_scale = 1;                            // chi2 / (n - p) when scaled
   Eigen::VectorXd measured, sigma, simulated, surrogate;  // per observation
-  double chi2 = 0;            // confirmed misfit of the chosen point
-  double rms_relative = 0;    // sqrt(mean ((DEM - measured) / measured)^2)
-  int dem_runs = 0;           // points run (done or failed), this and earlier invocations
-  double dem_wall_s = 0;      // sum of the runs' wall times
-  double wall_s = 0;          // this invocation
+  double chi2 = 0;                                        // confirmed misfit of the chosen point
+  double rms_relative = 0;  // sqrt(mean ((DEM - measured) / measured)^2)
+  int dem_runs = 0;         // points run (done or failed), this and earlier invocations
+  double dem_wall_s = 0;    // sum of the runs' wall times
+  double wall_s = 0;        // this invocation
   std::string material_yaml;
   std::vector<std::string> plots;
   std::string Summary(const Problem& problem) const;  // what the CLI prints
@@ -102,6 +102,10 @@ struct CalibrationResult {
 struct CalibrateOptions {
   bool resume = false;
   bool plots = true;
+  // Start at most this many new DEM runs in this invocation (< 0: no limit), then stop as if
+  // interrupted, once the started ones are finished: for batch jobs with a time limit (resume
+  // with `resume`) and for tests of resuming.
+  int max_new_runs = -1;
 };
 
 // Runs the calibration into `out` (HDF5, written atomically after every change). With `resume`

@@ -19,6 +19,8 @@ struct CalibrateArgs {
   int workers = -1;
   int threads = 0;
   bool no_plots = false;
+  bool plots = false;
+  int max_runs = -1;
 };
 
 // This program, for the worker processes.
@@ -32,7 +34,15 @@ std::string SelfPath() {
 void Run(const CalibrateArgs& args) {
   using namespace calibration;
   std::unique_ptr<MpiSession> mpi;
-  if (LaunchedByMpi() && HaveMpi()) mpi = std::make_unique<MpiSession>(nullptr, nullptr);
+  if (LaunchedByMpi()) {
+    // Without MPI every rank would run the whole calibration into the same file.
+    if (!HaveMpi()) {
+      Fail(
+          "calibrate: started by mpirun, but this seedbed was built without MPI "
+          "(SEEDBED_HAVE_MPI): run it without mpirun (--workers N for parallel runs)");
+    }
+    mpi = std::make_unique<MpiSession>(nullptr, nullptr);
+  }
   if (mpi && mpi->rank() > 0) {
     int threads = args.threads;
     if (threads == 0) {
@@ -65,6 +75,15 @@ void Run(const CalibrateArgs& args) {
   CalibrateOptions options;
   options.resume = args.resume;
   options.plots = !args.no_plots;
+  options.max_new_runs = args.max_runs;
+  if (args.plots && problem.plots_dir == "none") {
+    // --plot asks for the plots even when the config turned them off: beside --out.
+    const std::string out = args.out;
+    problem.plots_dir = (out.size() > 3 && out.compare(out.size() - 3, 3, ".h5") == 0
+                             ? out.substr(0, out.size() - 3)
+                             : out) +
+                        "_plots";
+  }
   const CalibrationResult r = Calibrate(problem, args.out, *executor, options);
   std::printf("%s", r.Summary(problem).c_str());
   std::printf("output: %s\n", args.out.c_str());
@@ -82,15 +101,20 @@ void AddCalibrateCommand(CLI::App& app) {
       "Calibrate EEPA and material parameters to measured compactness (DEM design, surrogate, "
       "least squares, uncertainty); write the calibration and a material file");
   AddConfigArgs(*sub, args->config);
-  sub->add_option("--out,-o", args->out, "Calibration file to write (HDF5)")
-      ->capture_default_str();
+  sub->add_option("--out,-o", args->out, "Calibration file to write (HDF5)")->capture_default_str();
   sub->add_flag("--resume", args->resume,
                 "Continue an earlier calibration in --out (its DEM runs are reused)");
   sub->add_option("--workers", args->workers,
                   "Worker processes for the DEM runs (default: dem.workers; 0 = this process)")
       ->check(CLI::NonNegativeNumber);
   AddThreadsOption(*sub, args->threads);
-  sub->add_flag("--no-plots", args->no_plots, "Do not draw the PNGs");
+  sub->add_flag("--plot,--plots", args->plots,
+                "Draw the PNGs (measured against simulated, correlations, rounds) even when "
+                "output.plots is none (they are drawn by default)");
+  sub->add_flag("--no-plots", args->no_plots, "Do not draw the PNGs")->excludes("--plot");
+  sub->add_option("--max-runs", args->max_runs,
+                  "Start at most this many new DEM runs, then stop (continue with --resume)")
+      ->check(CLI::NonNegativeNumber);
   sub->callback([args] { Run(*args); });
 }
 
