@@ -1,16 +1,16 @@
 # A tiny compaction scenario for trying `seedbed calibrate` end to end in minutes: a
-# 0.3 x 0.04 x 0.05 m periodic slice of a few hundred clods, a 100 mm roller and four shallow,
+# 0.3 x 0.06 x 0.05 m periodic slice of a few hundred clods, a 100 mm roller and four shallow,
 # fast probes (a bed in a few seconds, a pass in a few seconds). Too small to mean anything
 # physically: it exercises the machinery. calibration/configs/tiny/calibrate.yaml uses it.
 seed: 3
 bed:
   length_m: 0.3
-  width_m: 0.04
+  width_m: 0.06
   depth_m: 0.05
   fill:
     batch_height_m: 0.06
     batch_time_s: 0.1
-    scale: {distribution: uniform, min: 1.0, max: 1.5}
+    scale: {distribution: uniform, min: 1.0, max: 1.3}
   settle: {max_time_s: 0.5, speed_mps: 0.02, check_interval_s: 0.02}
 materials:
   soil: {density: 2600, shear_modulus: 1.0e6, poisson_ratio: 0.28}
