@@ -456,6 +456,11 @@ void Driver::Finalise() {
   res.theta = chosen.optimum_theta;
   // Uncertainty at that optimum with the surrogates of every run made.
   const auto s = FitSurrogates(nullptr);
+  res.surrogates.clear();
+  for (const auto& m : s) {
+    res.surrogates.push_back({std::string(SurrogateKindName(m->Kind())), m->Describe(),
+                              m->Loo().rmse, m->Loo().q2, m->Loo().max_abs, m->NoiseStd()});
+  }
   const Eigen::VectorXd sigma = Weights(s);
   const LeastSquaresProblem lsq = MakeProblem(p_, s, sigma);
   LeastSquaresFit at = EvaluateLeastSquares(lsq, chosen.optimum_u);
@@ -693,6 +698,15 @@ std::string CalibrationResult::Summary(const Problem& p) const {
   for (int k = 0; k < p.NumObservations(); ++k) {
     s += StrCat("  ", p.measurements.Label(p.measurements.observations[k]), ": ", Fmt(measured(k)),
                 "  ", Fmt(simulated(k)), "  ", Fmt(surrogate(k)), "  +-", Fmt(sigma(k), 3), "\n");
+  }
+  if (surrogates.size() == static_cast<std::size_t>(p.NumObservations())) {
+    s += StrCat("surrogates over all ", dem_runs, " runs (leave-one-out cross-validation):\n");
+    for (int k = 0; k < p.NumObservations(); ++k) {
+      const SurrogateSummary& m = surrogates[k];
+      s += StrCat("  ", p.measurements.Label(p.measurements.observations[k]), ": ", m.kind,
+                  ", LOO rmse ", Fmt(m.loo_rmse, 3), " (Q2 ", Fmt(m.loo_q2, 3), ", largest ",
+                  Fmt(m.loo_max_abs, 3), "), noise ", Fmt(m.noise_std, 3), "\n");
+    }
   }
   s += StrCat("misfit chi2 = ", Fmt(chi2), " over ", p.NumObservations(), " observations, rms ",
               Fmt(100 * rms_relative, 3), " %",

@@ -242,6 +242,24 @@ void WriteResult(io::H5File& f, const CalibrationResult& r) {
   g.SetAttribute("chosen_round", static_cast<std::int64_t>(r.chosen_round));
   g.SetAttribute("chosen_point", static_cast<std::int64_t>(r.chosen_point));
   g.WriteString("material_yaml", r.material_yaml);
+  if (r.surrogates.empty()) return;
+  io::Group s = g.CreateGroup("surrogates");
+  std::vector<std::string> kind, description;
+  std::vector<double> rmse, q2, max_abs, noise;
+  for (const auto& m : r.surrogates) {
+    kind.push_back(m.kind);
+    description.push_back(m.description);
+    rmse.push_back(m.loo_rmse);
+    q2.push_back(m.loo_q2);
+    max_abs.push_back(m.loo_max_abs);
+    noise.push_back(m.noise_std);
+  }
+  s.WriteStrings("kind", kind);
+  s.WriteStrings("description", description);
+  s.WriteVector("loo_rmse", rmse);
+  s.WriteVector("loo_q2", q2);
+  s.WriteVector("loo_max_abs", max_abs);
+  s.WriteVector("noise_std", noise);
 }
 
 }  // namespace
@@ -287,7 +305,8 @@ void CheckCalibrationFile(const std::string& path, const Problem& p) {
     }
   }
   const io::Group passes = f.OpenGroup("problem/passes");
-  const auto pv = passes.ReadVector<double>("speed_mps"), ph = passes.ReadVector<double>("depth_mm");
+  const auto pv = passes.ReadVector<double>("speed_mps"),
+             ph = passes.ReadVector<double>("depth_mm");
   const auto now = p.measurements.Passes();
   bool same = pv.size() == now.size();
   for (std::size_t j = 0; same && j < now.size(); ++j) {
@@ -314,7 +333,8 @@ std::vector<PointRecord> ReadCalibrationPoints(const std::string& path, const Pr
   const auto clumps = g.ReadVector<std::int64_t>("clumps");
   const auto role = g.ReadStrings("role"), status = g.ReadStrings("status");
   const auto message = g.ReadStrings("message");
-  const auto wall = g.ReadVector<double>("wall_s"), surface = g.ReadVector<double>("bed_surface_mm");
+  const auto wall = g.ReadVector<double>("wall_s"),
+             surface = g.ReadVector<double>("bed_surface_mm");
   const auto solid = g.ReadVector<double>("bed_solid_fraction");
   const auto bed_wall = g.ReadVector<double>("bed_wall_s");
   const io::Group pg = g.OpenGroup("passes");
@@ -322,8 +342,8 @@ std::vector<PointRecord> ReadCalibrationPoints(const std::string& path, const Pr
   const Eigen::MatrixXd sc = ReadMatrix(pg, "SC_kPa"), sc_mean = ReadMatrix(pg, "SC_mean_kPa");
   const Eigen::MatrixXd sc_std = ReadMatrix(pg, "SC_std_kPa"), pw = ReadMatrix(pg, "wall_s");
   if (u.cols() != p.NumParams() || obs.cols() != p.NumObservations()) {
-    Fail(path, ": /points: ", u.cols(), " parameters and ", obs.cols(),
-         " observations, expected ", p.NumParams(), " and ", p.NumObservations());
+    Fail(path, ": /points: ", u.cols(), " parameters and ", obs.cols(), " observations, expected ",
+         p.NumParams(), " and ", p.NumObservations());
   }
   for (Eigen::Index i = 0; i < u.rows(); ++i) {
     if (status[i] == "pending") continue;
@@ -342,7 +362,8 @@ std::vector<PointRecord> ReadCalibrationPoints(const std::string& path, const Pr
     q.bed_wall_s = bed_wall[i];
     q.clumps = static_cast<int>(clumps[i]);
     for (Eigen::Index j = 0; j < fn0.cols(); ++j) {
-      q.passes.push_back({fn0(i, j), fn0_std(i, j), sc(i, j), sc_mean(i, j), sc_std(i, j), pw(i, j)});
+      q.passes.push_back(
+          {fn0(i, j), fn0_std(i, j), sc(i, j), sc_mean(i, j), sc_std(i, j), pw(i, j)});
     }
     out.push_back(std::move(q));
   }

@@ -71,8 +71,9 @@ void InstallStopHandlers() {
 }
 
 std::string DemJob::Describe() const {
-  return kind == Kind::kBed ? StrCat("bed ", out)
-                            : StrCat("pass v = ", speed_mps, " m/s, h = ", depth_mm, " mm -> ", out);
+  return kind == Kind::kBed
+             ? StrCat("bed ", out)
+             : StrCat("pass v = ", speed_mps, " m/s, h = ", depth_mm, " mm -> ", out);
 }
 
 std::string DemJob::CheckpointPath() const {
@@ -111,6 +112,14 @@ bool JobOutputComplete(const DemJob& job) {
 
 JobOutcome RunJobHere(const DemJob& job) {
   const auto t0 = std::chrono::steady_clock::now();
+  // The job's own progress bars and reports would drown the calibration's log (as `seedbed -q`
+  // does for worker processes); warnings and errors still show, and everything with --verbose.
+  const log::Level level = log::GetLevel();
+  if (level == log::Level::kInfo) log::SetLevel(log::Level::kWarning);
+  struct Restore {
+    log::Level level;
+    ~Restore() { log::SetLevel(level); }
+  } restore{level};
   JobOutcome outcome;
   try {
     const Config root = Config::LoadFile(job.config, job.overrides);
@@ -228,9 +237,9 @@ class ProcessExecutor final : public Executor {
         } else {
           o.status = JobStatus::kFailed;
           o.message = done < 0 ? StrCat("lost the worker: ", std::strerror(errno))
-                      : exited ? StrCat("exit status ", code, ": ", LogTail(r.job.log))
-                               : StrCat("killed by signal ", WTERMSIG(status), " (log ",
-                                        r.job.log, ")");
+                      : exited
+                          ? StrCat("exit status ", code, ": ", LogTail(r.job.log))
+                          : StrCat("killed by signal ", WTERMSIG(status), " (log ", r.job.log, ")");
         }
         return {r.ticket, o};
       }

@@ -49,7 +49,8 @@ struct JobOutcome {
   double wall_s = 0;
 };
 
-// Runs `job` here (MakeBed / RunCompaction) and checks that its output is complete.
+// Runs `job` here (MakeBed / RunCompaction) and checks that its output is complete. Its info
+// messages and progress bars are silenced (warnings and errors stay; --verbose shows all).
 JobOutcome RunJobHere(const DemJob& job);
 // Whether `job.out` holds a complete result (a bed report, a /compaction group).
 bool JobOutputComplete(const DemJob& job);
@@ -69,8 +70,7 @@ class Executor {
 
 std::unique_ptr<Executor> MakeInProcessExecutor(int threads);
 // `program`: absolute path of the seedbed executable.
-std::unique_ptr<Executor> MakeProcessExecutor(const std::string& program, int workers,
-                                              int threads);
+std::unique_ptr<Executor> MakeProcessExecutor(const std::string& program, int workers, int threads);
 
 // True once SIGINT or SIGTERM has arrived (InstallStopHandlers installs the handlers; the
 // scenario's own RunContext handler counts too).

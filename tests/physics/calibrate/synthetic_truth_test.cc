@@ -149,6 +149,11 @@ output: {plots: none}
   EXPECT_LT(std::abs(g - kTruth), 3 * sd)
       << "calibrated " << g << " +- " << sd << ", truth " << kTruth << "\n"
       << r.Summary(problem);
+  // The surrogates' cross-validation is reported, in the summary and the file.
+  ASSERT_EQ(r.surrogates.size(), 2u);
+  EXPECT_TRUE(std::isfinite(r.surrogates[1].loo_rmse));
+  EXPECT_NE(r.Summary(problem).find("leave-one-out"), std::string::npos);
+  EXPECT_TRUE(io::H5File::OpenRead(out).Exists("result/surrogates"));
   // The DEM run at the calibrated value reproduces the measurements within their std.
   EXPECT_LT(r.chi2, 9.0) << r.Summary(problem);
 
