@@ -9,6 +9,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <set>
 
 #include "calibration/calibrate/calibration_file.h"
 #include "calibration/calibrate/interpolation.h"
@@ -290,6 +291,7 @@ bool Driver::RunPending() {
     int pass;  // -1: the bed
   };
   std::map<int, Ticket> tickets;
+  std::set<std::pair<int, int>> retried;  // (point, pass) started again after a failed resume
   int next_ticket = 0;
   bool stopping = false;
   while (true) {
@@ -338,6 +340,21 @@ bool Driver::RunPending() {
     PointRecord& point = points_[t.point];
     if (outcome.status == JobStatus::kFailed) {
       const DemJob job = t.pass < 0 ? BedJob(point) : PassJob(point, t.pass);
+      if (job.resume && retried.insert({t.point, t.pass}).second) {
+        // Resuming from the checkpoint failed: start this job again from the beginning.
+        log::Warning("calibrate: DEM run ", t.point, ": resuming ", job.Describe(), " failed (",
+                     outcome.message, "); starting it again");
+        std::error_code ec;
+        fs::remove(job.CheckpointPath(), ec);
+        fs::remove(job.out, ec);
+        if (t.pass < 0) {
+          bed_state[t.point] = kToDo;
+        } else {
+          pass_state[t.point][t.pass] = kToDo;
+        }
+        --done_jobs;
+        continue;
+      }
       fail(t.point, StrCat(job.Describe(), ": ", outcome.message));
       continue;
     }

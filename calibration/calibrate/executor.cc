@@ -60,6 +60,15 @@ std::string LogTail(const std::string& path) {
 
 }  // namespace
 
+void DiscardInterruptedOutput(const DemJob& job) {
+  // An interrupted `seedbed bed` still writes its (unsettled) bed beside the checkpoint; only the
+  // checkpoint may be used, by resuming.
+  std::error_code ec;
+  if (job.kind == DemJob::Kind::kBed && std::filesystem::exists(job.CheckpointPath(), ec)) {
+    std::filesystem::remove(job.out, ec);
+  }
+}
+
 bool StopRequested() { return g_stop || scenario::RunContext::Interrupted(); }
 
 void InstallStopHandlers() {
@@ -128,8 +137,11 @@ JobOutcome RunJobHere(const DemJob& job) {
     } else {
       scenario::RunCompaction(root, job.bed, job.speed_mps, job.depth_mm, job.out, job.resume);
     }
-    if (!JobOutputComplete(job)) {
-      outcome.status = StopRequested() ? JobStatus::kInterrupted : JobStatus::kFailed;
+    if (StopRequested()) {
+      outcome.status = JobStatus::kInterrupted;
+      DiscardInterruptedOutput(job);
+    } else if (!JobOutputComplete(job)) {
+      outcome.status = JobStatus::kFailed;
       outcome.message = "the job ended without writing its result";
     }
   } catch (const Error& e) {
@@ -230,10 +242,11 @@ class ProcessExecutor final : public Executor {
         o.wall_s = Since(r.start);
         const bool exited = done > 0 && WIFEXITED(status);
         const int code = exited ? WEXITSTATUS(status) : -1;
-        if (exited && code == 0 && JobOutputComplete(r.job)) {
-          o.status = JobStatus::kOk;
-        } else if (StopRequested()) {
+        if (StopRequested()) {
           o.status = JobStatus::kInterrupted;
+          DiscardInterruptedOutput(r.job);
+        } else if (exited && code == 0 && JobOutputComplete(r.job)) {
+          o.status = JobStatus::kOk;
         } else {
           o.status = JobStatus::kFailed;
           o.message = done < 0 ? StrCat("lost the worker: ", std::strerror(errno))

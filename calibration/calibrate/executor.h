@@ -54,6 +54,9 @@ struct JobOutcome {
 JobOutcome RunJobHere(const DemJob& job);
 // Whether `job.out` holds a complete result (a bed report, a /compaction group).
 bool JobOutputComplete(const DemJob& job);
+// After an interrupted job: removes what it wrote that is not a result (an interrupted bed job
+// writes its unsettled bed beside the checkpoint it resumes from).
+void DiscardInterruptedOutput(const DemJob& job);
 
 class Executor {
  public:
