@@ -26,7 +26,7 @@ TEST(ExperimentConfig, DefaultsBuildAFuzzyRunOnTheSurrogate) {
 
 TEST(ExperimentConfig, BadConfigsAreNamed) {
   const std::string unknown_plant = ErrorOf("run: {setpoint_N: 1000}\nplant: {type: dme}\n");
-  EXPECT_NE(unknown_plant.find("plant.type = dme: unknown plant (known: surrogate"),
+  EXPECT_NE(unknown_plant.find("plant.type = dme: unknown plant (known: dem, surrogate)"),
             std::string::npos)
       << unknown_plant;
   const std::string period =
