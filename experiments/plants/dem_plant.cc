@@ -51,9 +51,8 @@ contact::HistoryStore::Entries SortedEntries(const std::vector<collision::PairKe
                                              const std::vector<double>& values, int stride) {
   std::vector<std::size_t> order(keys.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return keys[a] < keys[b];
-  });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return keys[a] < keys[b]; });
   contact::HistoryStore::Entries e;
   e.keys.reserve(keys.size());
   e.values.reserve(values.size());
@@ -78,6 +77,31 @@ double TileCoordinate(double x, double length, bool mirror) {
   const double xi = x - k * length;
   const bool mirrored = mirror && static_cast<std::int64_t>(k) % 2 != 0;
   return mirrored ? length - xi : xi;
+}
+
+// The ball drop of scenario/surface.h at (x, y) over the clumps slower than `max_speed` only: the
+// resting soil's surface, so that a clod the roller throws or carries over the spot does not
+// count. `fallback` if no resting sphere is in reach.
+double RestingSurfaceAt(const particles::ParticleStore& s, double x, double y,
+                        const scenario::SurfaceOptions& o, double max_speed, double fallback) {
+  const double ball = o.ball_radius;
+  double top = -std::numeric_limits<double>::infinity();
+  const double v2 = max_speed * max_speed;
+  for (std::size_t i = 0; i < s.NumClumps(); ++i) {
+    if (s.velocity[i].squaredNorm() > v2) continue;
+    if (std::abs(s.position[i].x() - x) > s.bounding_radius[i] + ball) continue;
+    for (int k = s.first_sphere[i]; k < s.first_sphere[i + 1]; ++k) {
+      const auto& sw = s.sphere_world[k];
+      double dy = sw.centre.y() - y;
+      if (o.periodic_axis == 1 && o.period > 0) dy -= o.period * std::round(dy / o.period);
+      const double dx = sw.centre.x() - x;
+      const double reach2 = (ball + sw.radius) * (ball + sw.radius);
+      const double d2 = dx * dx + dy * dy;
+      if (d2 >= reach2) continue;
+      top = std::max(top, sw.centre.z() + std::sqrt(reach2 - d2));
+    }
+  }
+  return std::isfinite(top) ? top - ball : fallback;
 }
 
 }  // namespace
@@ -122,6 +146,7 @@ DemPlantOptions DemPlantOptions::FromConfig(const Config& node) {
   o.probe_gap_m = p.NonNegative("gap_m", o.probe_gap_m);
   o.probe_rate_hz = p.Positive("rate_hz", o.probe_rate_hz);
   o.probe_material = p.Get<std::string>("material", o.probe_material);
+  o.probe_resting_speed_mps = p.Positive("resting_speed_mps", o.probe_resting_speed_mps);
   o.min_floor_clearance_m = node.NonNegative("min_floor_clearance_m", o.min_floor_clearance_m);
   return o;
 }
@@ -139,8 +164,9 @@ DemTile DemTile::Load(const std::string& path) {
   Config cfg = Config::FromString(info.config_yaml, {}, path);
   const scenario::BedOptions bed = scenario::BedOptions::FromConfig(cfg);
   if (!bed.bin.periodic) {
-    Fail(path, ": the bed is not a periodic slice (bed.periodic: false); the DEM plant tiles a "
-               "periodic slice across the roller axis");
+    Fail(path,
+         ": the bed is not a periodic slice (bed.periodic: false); the DEM plant tiles a "
+         "periodic slice across the roller axis");
   }
   tile.length = bed.bin.length;
   tile.width = bed.bin.width;
@@ -205,13 +231,9 @@ DemTile DemTile::Load(const std::string& path) {
 DemPlant::DemPlant(const DemPlantOptions& options) : options_(options) {}
 DemPlant::~DemPlant() = default;
 
-std::size_t DemPlant::NumClumps() const {
-  return scene_ ? scene_->world().store().NumClumps() : 0;
-}
+std::size_t DemPlant::NumClumps() const { return scene_ ? scene_->world().store().NumClumps() : 0; }
 
-double DemPlant::RollerX_m() const {
-  return scene_->world().geometries()[roller_].position.x();
-}
+double DemPlant::RollerX_m() const { return scene_->world().geometries()[roller_].position.x(); }
 
 double DemPlant::RollerXAt(std::int64_t k) const {
   return x0_ + setup_.speed_mps * static_cast<double>(k) * setup_.sample_period_s;
@@ -223,8 +245,8 @@ double DemPlant::LocalSurface(double x) const {
   const double xi = TileCoordinate(std::max(x, 0.0), tile_.length, options_.mirror);
   const int n = static_cast<int>(tile_.surface_profile.size());
   if (n == 0 || !(tile_.profile_dx > 0)) return tile_.surface;
-  const int half = std::max(0, static_cast<int>(std::lround(kLocalSurfaceHalfWidth /
-                                                            tile_.profile_dx)));
+  const int half =
+      std::max(0, static_cast<int>(std::lround(kLocalSurfaceHalfWidth / tile_.profile_dx)));
   const int c = std::clamp(
       static_cast<int>(std::lround((xi - tile_.profile_x0) / tile_.profile_dx)), 0, n - 1);
   double sum = 0;
@@ -262,8 +284,9 @@ void DemPlant::Build(const PlantSetup& setup) {
   if (options_.probe_count == 0) {
     xs = setup.reading_positions_m;
     if (xs.empty()) {
-      Fail("dem plant: probes.count = 0 places one probe per reading, but the run gave no "
-           "reading positions; set plant.dem.probes.count");
+      Fail(
+          "dem plant: probes.count = 0 places one probe per reading, but the run gave no "
+          "reading positions; set plant.dem.probes.count");
     }
   } else {
     const double from =
@@ -310,8 +333,8 @@ void DemPlant::Build(const PlantSetup& setup) {
   const std::vector<double> lo = stored_domain["min"].as<std::vector<double>>();
   const std::vector<double> hi = stored_domain["max"].as<std::vector<double>>();
   const double finish = radius_ + options_.probe_gap_m + setup.speed_mps * t_probe + 2 * per_sample;
-  const double x_hi = x0_ + setup.track_length_m + finish + radius_ + options_.lookahead_m +
-                      2 * tile_.length + 0.5;
+  const double x_hi =
+      x0_ + setup.track_length_m + finish + radius_ + options_.lookahead_m + 2 * tile_.length + 0.5;
   YAML::Node domain;
   domain["min"] = std::vector<double>{x0_ - radius_ - 0.1, lo.at(1), lo.at(2)};
   domain["max"] = std::vector<double>{x_hi, hi.at(1), hi.at(2)};
@@ -397,8 +420,8 @@ void DemPlant::LayTile() {
       c.position.x() = offset + L - c.position.x();
       c.velocity.x() = -c.velocity.x();
       for (auto& s : c.sphere_centres) s.x() = -s.x();
-      c.orientation = Quat(c.orientation.w(), c.orientation.x(), -c.orientation.y(),
-                           -c.orientation.z());
+      c.orientation =
+          Quat(c.orientation.w(), c.orientation.x(), -c.orientation.y(), -c.orientation.z());
       am = Vec3(am.x(), -am.y(), -am.z());
     } else {
       c.position.x() += offset;
@@ -518,7 +541,9 @@ void DemPlant::StartProbes(double roller_x) {
       }
     }
     if (slot < 0) break;  // all probes busy: this one starts at a later sample
-    p.surface = scenario::SurfaceHeightAt(world.store(), xw, p.y, surface_options_);
+    p.surface =
+        RestingSurfaceAt(world.store(), xw, p.y, surface_options_, options_.probe_resting_speed_mps,
+                         scenario::SurfaceHeightAt(world.store(), xw, p.y, surface_options_));
     if (p.surface - options_.probe_depth_m < options_.min_floor_clearance_m) {
       log::Warning("dem plant: the probe at ", p.x, " m reaches within ",
                    (p.surface - options_.probe_depth_m) * 1e3, " mm of the floor");
@@ -585,9 +610,8 @@ void DemPlant::RunSample(double height_from_mm, double height_to_mm, double& mea
   if (clearance < options_.min_floor_clearance_m) {
     Fail("dem plant: the roller bottom was commanded to ", clearance * 1e3,
          " mm above the floor of the bed at t = ", t1, " s (height ",
-         std::min(height_from_mm, height_to_mm), " mm; the bed's surface is ",
-         tile_.surface * 1e3, " mm above the floor; min_floor_clearance_m = ",
-         options_.min_floor_clearance_m, ")");
+         std::min(height_from_mm, height_to_mm), " mm; the bed's surface is ", tile_.surface * 1e3,
+         " mm above the floor; min_floor_clearance_m = ", options_.min_floor_clearance_m, ")");
   }
   const double x_start = RollerXAt(k_);
   {
@@ -595,7 +619,8 @@ void DemPlant::RunSample(double height_from_mm, double height_to_mm, double& mea
     const Vec3 spin = g.motion.spin;
     g.motion =
         geometry::Motion(Vec3(x_start, 0.5 * tile_.width, BottomZ(height_from_mm) + radius_), t0);
-    g.motion.AddSegment(t0, Vec3(setup_.speed_mps, 0, 1e-3 * (height_to_mm - height_from_mm) / dt_c));
+    g.motion.AddSegment(t0,
+                        Vec3(setup_.speed_mps, 0, 1e-3 * (height_to_mm - height_from_mm) / dt_c));
     g.motion.spin = spin;
   }
   StartProbes(x_start);
@@ -631,9 +656,9 @@ void DemPlant::Start(const PlantSetup& setup) {
   scene_->FinishSetup();
   if (scene_->world().dt() != tile_.dt) throw InternalError("dem plant: time step changed");
   max_clumps_ = scene_->world().store().NumClumps();
-  log::Info("dem plant: tile ", options_.bed, " (", tile_.clumps.size(), " clumps, ",
-            tile_.length, " x ", tile_.width, " m, surface ", tile_.surface * 1e3, " mm), ",
-            probes_.size(), " probes, dt = ", scene_->world().dt(), " s");
+  log::Info("dem plant: tile ", options_.bed, " (", tile_.clumps.size(), " clumps, ", tile_.length,
+            " x ", tile_.width, " m, surface ", tile_.surface * 1e3, " mm), ", probes_.size(),
+            " probes, dt = ", scene_->world().dt(), " s");
 }
 
 PlantSample DemPlant::Advance(double height_from_mm, double height_to_mm) {
@@ -649,8 +674,9 @@ PlantSample DemPlant::Advance(double height_from_mm, double height_to_mm) {
   const double x = RollerXAt(k_);
   const double bottom = BottomZ(height_to_mm);
   double reach = bottom;
-  if (x < 0) reach = std::abs(x) < radius_ ? bottom + radius_ - std::sqrt(radius_ * radius_ - x * x)
-                                           : bottom + radius_;
+  if (x < 0)
+    reach = std::abs(x) < radius_ ? bottom + radius_ - std::sqrt(radius_ * radius_ - x * x)
+                                  : bottom + radius_;
   out.depth_mm = 1e3 * (LocalSurface(x) - reach);
   return out;
 }
@@ -661,11 +687,11 @@ std::vector<double> DemPlant::Compactness_kPa(const std::vector<double>& positio
   const double t_probe =
       (options_.probe_clearance_m + options_.probe_depth_m) / options_.probe_speed_mps;
   double last_x = probes_.empty() ? 0.0 : probes_.back().x;
-  const double needed = (x0_ + last_x + radius_ + options_.probe_gap_m - RollerXAt(k_)) /
-                            setup_.speed_mps +
-                        t_probe;
+  const double needed =
+      (x0_ + last_x + radius_ + options_.probe_gap_m - RollerXAt(k_)) / setup_.speed_mps + t_probe;
   const std::int64_t limit =
-      k_ + 10 + static_cast<std::int64_t>(std::ceil(std::max(needed, 0.0) / setup_.sample_period_s));
+      k_ + 10 +
+      static_cast<std::int64_t>(std::ceil(std::max(needed, 0.0) / setup_.sample_period_s));
   auto pending = [&] {
     return std::any_of(probes_.begin(), probes_.end(), [](const Probe& p) { return p.state != 2; });
   };
@@ -682,10 +708,9 @@ std::vector<double> DemPlant::Compactness_kPa(const std::vector<double>& positio
       out.push_back(kNaN);
       continue;
     }
-    const auto nearest = std::min_element(probes_.begin(), probes_.end(),
-                                          [&](const Probe& a, const Probe& b) {
-                                            return std::abs(a.x - x) < std::abs(b.x - x);
-                                          });
+    const auto nearest = std::min_element(
+        probes_.begin(), probes_.end(),
+        [&](const Probe& a, const Probe& b) { return std::abs(a.x - x) < std::abs(b.x - x); });
     out.push_back(nearest->sc_kPa);
   }
   return out;
@@ -773,46 +798,49 @@ void DemPlant::Resume(const PlantSetup& setup, const std::string& path) {
     }
   }
   scene_->FinishSetup();
-  io::ReadCheckpoint(path, world, [&](const io::Group& x) {
-    const io::Group g = x.OpenGroup("plant");
-    if (g.Attribute<double>("speed_mps") != setup.speed_mps ||
-        g.Attribute<double>("sample_period_s") != setup.sample_period_s) {
-      Fail(path, ": written for another speed or sample period");
-    }
-    k_ = g.Attribute<std::int64_t>("k");
-    tiles_ = g.Attribute<std::int64_t>("tiles");
-    dropped_ = g.Attribute<std::int64_t>("dropped");
-    max_clumps_ = static_cast<std::size_t>(g.Attribute<std::int64_t>("max_clumps"));
-    front_x_ = g.Attribute<double>("front_x");
-    rear_x_ = g.Attribute<double>("rear_x");
-    next_probe_ = static_cast<std::size_t>(g.Attribute<std::int64_t>("next_probe"));
-    last_height_mm_ = g.Attribute<double>("last_height_mm");
-    steps_ = g.Attribute<std::int64_t>("steps");
-    wall_s_ = g.Attribute<double>("wall_s");
-    const io::Group pg = g.OpenGroup("probes");
-    const std::size_t n = probes_.size();
-    const auto x_p = pg.ReadVector<double>("x", n);
-    const auto y_p = pg.ReadVector<double>("y", n);
-    const auto t_start = pg.ReadVector<double>("t_start", n);
-    const auto t_end = pg.ReadVector<double>("t_end", n);
-    const auto surface = pg.ReadVector<double>("surface", n);
-    const auto sum = pg.ReadVector<double>("sum", n);
-    const auto max = pg.ReadVector<double>("max", n);
-    const auto sc = pg.ReadVector<double>("sc_kPa", n);
-    const auto slot = pg.ReadVector<std::int64_t>("slot", n);
-    const auto state = pg.ReadVector<std::int64_t>("state", n);
-    const auto steps = pg.ReadVector<std::int64_t>("steps", n);
-    const auto window = pg.ReadVector<std::int64_t>("window", n);
-    for (std::size_t j = 0; j < n; ++j) {
-      Probe& p = probes_[j];
-      if (x_p[j] != p.x || y_p[j] != p.y) Fail(path, ": the probes were placed elsewhere");
-      p.t_start = t_start[j], p.t_end = t_end[j], p.surface = surface[j], p.sum = sum[j];
-      p.max = max[j], p.sc_kPa = sc[j], p.slot = static_cast<int>(slot[j]);
-      p.state = static_cast<int>(state[j]), p.steps = steps[j], p.window = window[j];
-      if (p.slot >= static_cast<int>(slot_probe_.size())) Fail(path, ": probe pool differs");
-      if (p.slot >= 0) slot_probe_[p.slot] = static_cast<int>(j);
-    }
-  }, {.restore_clock = true, .same_geometry = true});
+  io::ReadCheckpoint(
+      path, world,
+      [&](const io::Group& x) {
+        const io::Group g = x.OpenGroup("plant");
+        if (g.Attribute<double>("speed_mps") != setup.speed_mps ||
+            g.Attribute<double>("sample_period_s") != setup.sample_period_s) {
+          Fail(path, ": written for another speed or sample period");
+        }
+        k_ = g.Attribute<std::int64_t>("k");
+        tiles_ = g.Attribute<std::int64_t>("tiles");
+        dropped_ = g.Attribute<std::int64_t>("dropped");
+        max_clumps_ = static_cast<std::size_t>(g.Attribute<std::int64_t>("max_clumps"));
+        front_x_ = g.Attribute<double>("front_x");
+        rear_x_ = g.Attribute<double>("rear_x");
+        next_probe_ = static_cast<std::size_t>(g.Attribute<std::int64_t>("next_probe"));
+        last_height_mm_ = g.Attribute<double>("last_height_mm");
+        steps_ = g.Attribute<std::int64_t>("steps");
+        wall_s_ = g.Attribute<double>("wall_s");
+        const io::Group pg = g.OpenGroup("probes");
+        const std::size_t n = probes_.size();
+        const auto x_p = pg.ReadVector<double>("x", n);
+        const auto y_p = pg.ReadVector<double>("y", n);
+        const auto t_start = pg.ReadVector<double>("t_start", n);
+        const auto t_end = pg.ReadVector<double>("t_end", n);
+        const auto surface = pg.ReadVector<double>("surface", n);
+        const auto sum = pg.ReadVector<double>("sum", n);
+        const auto max = pg.ReadVector<double>("max", n);
+        const auto sc = pg.ReadVector<double>("sc_kPa", n);
+        const auto slot = pg.ReadVector<std::int64_t>("slot", n);
+        const auto state = pg.ReadVector<std::int64_t>("state", n);
+        const auto steps = pg.ReadVector<std::int64_t>("steps", n);
+        const auto window = pg.ReadVector<std::int64_t>("window", n);
+        for (std::size_t j = 0; j < n; ++j) {
+          Probe& p = probes_[j];
+          if (x_p[j] != p.x || y_p[j] != p.y) Fail(path, ": the probes were placed elsewhere");
+          p.t_start = t_start[j], p.t_end = t_end[j], p.surface = surface[j], p.sum = sum[j];
+          p.max = max[j], p.sc_kPa = sc[j], p.slot = static_cast<int>(slot[j]);
+          p.state = static_cast<int>(state[j]), p.steps = steps[j], p.window = window[j];
+          if (p.slot >= static_cast<int>(slot_probe_.size())) Fail(path, ": probe pool differs");
+          if (p.slot >= 0) slot_probe_[p.slot] = static_cast<int>(j);
+        }
+      },
+      {.restore_clock = true, .same_geometry = true});
   // The history the checkpoint placed is pending until the next build: keep it, so that a tile
   // laid before that build adds to it instead of replacing it.
   io::H5File f = io::H5File::OpenRead(path);

@@ -11,7 +11,8 @@
 // compacted soil behind it is dropped, so the world holds a bounded stretch of soil and the cost
 // grows with simulated time, not with track length:
 //
-//   rear wall | dropped ... probes (behind the roller) ... roller ... | tile k | tile k+1 | front wall
+//   rear wall | dropped ... probes (behind the roller) ... roller ... | tile k | tile k+1 | front
+//   wall
 //
 //   - Tiles alternate with their mirror images (x -> -x): every seam is a mirror plane at which
 //     the packing meets its own reflection, exactly as it met the bin's end wall when the bed
@@ -34,7 +35,9 @@
 // Probes (SPEC section 4 penetrometers, TJSD-750: 12 mm, 30 degree cone) measure the compacted
 // soil behind the roller while the run goes on: probe j, at track position x_j, starts when the
 // roller's rear edge is gap_m past it, its tip clearance_m above the local surface, and
-// penetrates depth_m at speed_mps; its force is averaged over 1 / rate_hz windows and
+// penetrates depth_m at speed_mps (the local surface: the ball drop of scenario/surface.h over
+// the resting clumps, slower than resting_speed_mps, so that a clod the roller throws or carries
+// over the spot is not taken for the surface); its force is averaged over 1 / rate_hz windows and
 // SC_j = max / (pi d^2 / 4). By default there is one probe at each position the closed loop will
 // ask Compactness_kPa for (PlantSetup::reading_positions_m); with probes.count = N they are N
 // equally spaced over [probes.from_m, track]. Compactness_kPa reports the nearest probe's SC
@@ -51,7 +54,7 @@
 //   tiling: {mirror: true, lookahead_m: 0.1, keep_behind_m: 0.05, drop_step_m: 0.05}
 //   probes: {count: 0, from_m: (2 R + approach), diameter_m: 0.012, tip_angle_deg: 30,
 //            length_m: 0.3, speed_mps: 0.5, depth_m: 0.1, clearance_m: 0.01, gap_m: 0.03,
-//            rate_hz: 100, material: steel}
+//            rate_hz: 100, material: steel, resting_speed_mps: 0.2}
 //   min_floor_clearance_m: 0.01  # error if the roller bottom is commanded closer to the floor
 //
 // The plant draws no random numbers: the bed is the field (the seed is only recorded).
@@ -87,8 +90,8 @@ struct DemPlantOptions {
   double lookahead_m = 0.1;
   double keep_behind_m = 0.05;
   double drop_step_m = 0.05;
-  int probe_count = 0;        // 0: one probe per reading position
-  double probe_from_m = -1;   // < 0: 2 R + approach (the roller's rear edge enters the bed there)
+  int probe_count = 0;       // 0: one probe per reading position
+  double probe_from_m = -1;  // < 0: 2 R + approach (the roller's rear edge enters the bed there)
   double probe_diameter_m = 0.012;
   double probe_tip_angle_deg = 30;
   double probe_length_m = 0.3;
@@ -98,6 +101,7 @@ struct DemPlantOptions {
   double probe_gap_m = 0.03;
   double probe_rate_hz = 100;
   std::string probe_material = "steel";
+  double probe_resting_speed_mps = 0.2;  // clumps faster than this are not the probe's surface
   double min_floor_clearance_m = 0.01;
 
   static DemPlantOptions FromConfig(const Config& node);
@@ -105,10 +109,10 @@ struct DemPlantOptions {
 
 // The settled bed, as the tile that copies are made from.
 struct DemTile {
-  double length = 0, width = 0, depth = 0;  // bin [m]
-  double surface = 0;                       // the bed's h = 0 [m above the floor]
-  double dt = 0;                            // the bed's time step [s]
-  std::string config_yaml;                  // the bed's resolved config
+  double length = 0, width = 0, depth = 0;   // bin [m]
+  double surface = 0;                        // the bed's h = 0 [m above the floor]
+  double dt = 0;                             // the bed's time step [s]
+  std::string config_yaml;                   // the bed's resolved config
   std::vector<particles::ClumpSpec> clumps;  // sorted by id
   std::vector<Vec3> angular_momentum;
   std::vector<std::uint64_t> ids;
@@ -141,9 +145,9 @@ class DemPlant final : public Plant {
 
   // For tests and reports.
   struct Probe {
-    double x = 0, y = 0;   // track position [m] and lateral position [m]
-    int slot = -1;         // pool geometry while penetrating
-    int state = 0;         // 0 waiting, 1 penetrating, 2 done
+    double x = 0, y = 0;  // track position [m] and lateral position [m]
+    int slot = -1;        // pool geometry while penetrating
+    int state = 0;        // 0 waiting, 1 penetrating, 2 done
     double t_start = 0, t_end = 0, surface = 0;
     double sum = 0, max = 0;  // running window sum and the largest window mean [N]
     std::int64_t steps = 0, window = 0;
@@ -158,7 +162,7 @@ class DemPlant final : public Plant {
   double SoilRear_m() const { return rear_x_; }    // world x of the rear wall
   double TileLength_m() const { return tile_.length; }
   double SurfaceHeight_m() const { return tile_.surface; }
-  double RollerX_m() const;                        // world x of the roller axis now
+  double RollerX_m() const;  // world x of the roller axis now
   double WallSeconds() const { return wall_s_; }
   std::int64_t Steps() const { return steps_; }
 
