@@ -250,5 +250,14 @@ TEST(DemClosedLoop, BadPlantConfigsAreNamed) {
   EXPECT_NE(too_deep.find("above the floor"), std::string::npos) << too_deep;
 }
 
+TEST(DemClosedLoop, ExampleConfigIsValid) {
+  // Every key of the shipped DEM example is known (the bed itself is read only when it runs).
+  const Experiment ex = BuildExperiment(Config::LoadFile(
+      std::string(SEEDBED_SOURCE_DIR) + "/experiments/configs/dem_quickstart.yaml"));
+  EXPECT_EQ(ex.plant->Name(), "dem");
+  EXPECT_EQ(ex.controller->Name(), "fuzzy");
+  EXPECT_DOUBLE_EQ(ex.controller->SamplePeriod_s(), 0.01);
+}
+
 }  // namespace
 }  // namespace seedbed::experiments
