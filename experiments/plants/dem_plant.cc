@@ -642,6 +642,7 @@ void DemPlant::RunSample(double height_from_mm, double height_to_mm, double& mea
   pending_geometry_values_.clear();
   world.store().CheckFinite();
   max_clumps_ = std::max(max_clumps_, world.store().NumClumps());
+  max_spheres_ = std::max(max_spheres_, world.store().NumSpheres());
   mean_force = force_steps_ > 0 ? scale_ * force_sum_ / static_cast<double>(force_steps_) : 0.0;
   last_height_mm_ = height_to_mm;
   ++k_;
@@ -656,6 +657,7 @@ void DemPlant::Start(const PlantSetup& setup) {
   scene_->FinishSetup();
   if (scene_->world().dt() != tile_.dt) throw InternalError("dem plant: time step changed");
   max_clumps_ = scene_->world().store().NumClumps();
+  max_spheres_ = scene_->world().store().NumSpheres();
   log::Info("dem plant: tile ", options_.bed, " (", tile_.clumps.size(), " clumps, ", tile_.length,
             " x ", tile_.width, " m, surface ", tile_.surface * 1e3, " mm), ", probes_.size(),
             " probes, dt = ", scene_->world().dt(), " s");
@@ -727,6 +729,7 @@ std::vector<std::pair<std::string, std::string>> DemPlant::Info() const {
           {"mirror", options_.mirror ? "true" : "false"},
           {"tiles_laid", StrCat(tiles_)},
           {"max_clumps", StrCat(max_clumps_)},
+          {"max_spheres", StrCat(max_spheres_)},
           {"clumps_dropped", StrCat(dropped_)},
           {"probes", StrCat(probes_.size())},
           {"probe_speed_mps", StrCat(options_.probe_speed_mps)},
@@ -750,6 +753,7 @@ void DemPlant::WriteCheckpoint(const std::string& path,
         g.SetAttribute("tiles", tiles_);
         g.SetAttribute("dropped", dropped_);
         g.SetAttribute("max_clumps", static_cast<std::int64_t>(max_clumps_));
+        g.SetAttribute("max_spheres", static_cast<std::int64_t>(max_spheres_));
         g.SetAttribute("front_x", front_x_);
         g.SetAttribute("rear_x", rear_x_);
         g.SetAttribute("next_probe", static_cast<std::int64_t>(next_probe_));
@@ -810,6 +814,7 @@ void DemPlant::Resume(const PlantSetup& setup, const std::string& path) {
         tiles_ = g.Attribute<std::int64_t>("tiles");
         dropped_ = g.Attribute<std::int64_t>("dropped");
         max_clumps_ = static_cast<std::size_t>(g.Attribute<std::int64_t>("max_clumps"));
+        max_spheres_ = static_cast<std::size_t>(g.Attribute<std::int64_t>("max_spheres"));
         front_x_ = g.Attribute<double>("front_x");
         rear_x_ = g.Attribute<double>("rear_x");
         next_probe_ = static_cast<std::size_t>(g.Attribute<std::int64_t>("next_probe"));

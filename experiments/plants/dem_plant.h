@@ -156,6 +156,7 @@ class DemPlant final : public Plant {
   const std::vector<Probe>& probes() const { return probes_; }
   std::size_t NumClumps() const;
   std::size_t MaxClumps() const { return max_clumps_; }
+  std::size_t MaxSpheres() const { return max_spheres_; }
   std::int64_t TilesLaid() const { return tiles_; }
   std::int64_t ClumpsDropped() const { return dropped_; }
   double SoilFront_m() const { return front_x_; }  // world x of the front wall
@@ -191,7 +192,7 @@ class DemPlant final : public Plant {
   std::int64_t k_ = 0;      // samples done
   std::int64_t tiles_ = 0;  // tiles laid
   std::int64_t dropped_ = 0;
-  std::size_t max_clumps_ = 0;
+  std::size_t max_clumps_ = 0, max_spheres_ = 0;
   std::vector<Probe> probes_;
   std::size_t next_probe_ = 0;  // first probe not started
   double force_sum_ = 0;
