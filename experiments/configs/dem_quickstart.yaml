@@ -1,9 +1,9 @@
 # A short closed-loop run on the DEM plant: the fuzzy controller moves the roller in the settled
 # quickstart bed (0.5 x 0.07 x 0.08 m, about 860 clods) to hold F0 = 1200 N at 1 m/s over 3 m of
 # track, six times the bed's length (fresh bed copies are laid ahead of the roller and the
-# compacted soil behind it is dropped; docs/control.md, "The DEM plant"). About 30 s of wall time
+# compacted soil behind it is dropped; docs/control.md, "The DEM plant"). About 30-40 s of wall time
 # per metre on two cores. From the repository root:
-#   seedbed bed configs/quickstart.yaml --out out/quickstart_bed.h5
+#   seedbed bed configs/quickstart.yaml --out out/quickstart_bed.h5   # about 2 min
 #   seedbed control experiments/configs/dem_quickstart.yaml --out out/dem_quickstart.h5 --plot out/dem_plots
 # Ctrl-C stops the run with a checkpoint; the same command with --resume continues it.
 #

@@ -152,7 +152,11 @@ DemPlantOptions DemPlantOptions::FromConfig(const Config& node) {
 }
 
 DemTile DemTile::Load(const std::string& path) {
-  if (!std::filesystem::exists(path)) Fail("dem plant: bed file ", path, " not found");
+  if (!std::filesystem::exists(path)) {
+    Fail("dem plant: bed file ", path,
+         " not found (plant.dem.bed: a relative path is taken from the config file's folder, also "
+         "with --set; make the bed with 'seedbed bed')");
+  }
   const io::CheckpointInfo info = io::ReadCheckpointInfo(path);
   if (info.kind != "bed") {
     Fail(path, ": not a bed file (written by 'seedbed ", info.kind,
