@@ -121,7 +121,8 @@ ClosedLoop::ClosedLoop(const RunOptions& options, Controller& controller,
   }
   if (options.readings < 2) Fail("run ", options.name, ": readings must be >= 2");
   dt_ = controller.SamplePeriod_s();
-  n_ = static_cast<std::size_t>(std::ceil(options.track_length_m / (options.speed_mps * dt_) - 1e-9));
+  n_ = static_cast<std::size_t>(
+      std::ceil(options.track_length_m / (options.speed_mps * dt_) - 1e-9));
   result_.options = options;
   result_.controller = controller.Name();
   result_.plant = plant.Name();
@@ -238,14 +239,22 @@ void ReadColumn(const io::Group& g, const char* name, std::size_t n, std::vector
 
 void WriteSeries(io::Group& g, const TimeSeries& s) {
   const std::pair<const char*, const std::vector<double>*> columns[] = {
-      {"time_s", &s.time_s},       {"travel_m", &s.travel_m},
-      {"force_N", &s.force_N},     {"setpoint_N", &s.setpoint_N},
-      {"e_N", &s.e_N},             {"ec_N", &s.ec_N},
-      {"e_norm", &s.e_norm},       {"ec_norm", &s.ec_norm},
-      {"output", &s.output},       {"weight_s", &s.weight_s},
-      {"c0_s", &s.c0_s},           {"drive_cmd_s", &s.drive_cmd_s},
-      {"rod_mm", &s.rod_mm},       {"roller_height_mm", &s.roller_height_mm},
-      {"depth_mm", &s.depth_mm},   {"true_force_N", &s.true_force_N},
+      {"time_s", &s.time_s},
+      {"travel_m", &s.travel_m},
+      {"force_N", &s.force_N},
+      {"setpoint_N", &s.setpoint_N},
+      {"e_N", &s.e_N},
+      {"ec_N", &s.ec_N},
+      {"e_norm", &s.e_norm},
+      {"ec_norm", &s.ec_norm},
+      {"output", &s.output},
+      {"weight_s", &s.weight_s},
+      {"c0_s", &s.c0_s},
+      {"drive_cmd_s", &s.drive_cmd_s},
+      {"rod_mm", &s.rod_mm},
+      {"roller_height_mm", &s.roller_height_mm},
+      {"depth_mm", &s.depth_mm},
+      {"true_force_N", &s.true_force_N},
       {"compactness_kPa", &s.compactness_kPa}};
   const io::DatasetOptions gz{4};
   for (const auto& [name, column] : columns) g.WriteVector(name, *column, gz);
@@ -317,8 +326,8 @@ void ClosedLoop::Resume(const std::string& path) {
         loop.Attribute<std::int64_t>("total_samples") != static_cast<std::int64_t>(n_) ||
         loop.Attribute<double>("sample_period_s") != dt_) {
       Fail(path, ": written for run '", loop.Attribute<std::string>("run"), "' of ",
-           loop.Attribute<std::int64_t>("total_samples"), " samples, not for run '",
-           options_.name, "' of ", n_, " samples");
+           loop.Attribute<std::int64_t>("total_samples"), " samples, not for run '", options_.name,
+           "' of ", n_, " samples");
     }
     k_ = static_cast<std::size_t>(loop.Attribute<std::int64_t>("samples_done"));
     height_before_ = loop.Attribute<double>("height_before_mm");

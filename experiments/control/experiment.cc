@@ -186,8 +186,8 @@ ExperimentsOutcome RunExperiments(const Config& root, const CheckpointOptions& c
   const std::vector<Config> configs = ExpandRuns(root);
   ExperimentsOutcome outcome;
   std::size_t first = 0;
-  const bool resume = checkpoint.resume && !checkpoint.path.empty() &&
-                      std::filesystem::exists(checkpoint.path);
+  const bool resume =
+      checkpoint.resume && !checkpoint.path.empty() && std::filesystem::exists(checkpoint.path);
   if (resume) {
     io::H5File f = io::H5File::OpenRead(checkpoint.path);
     if (!f.Exists("extra/control/loop")) {
@@ -205,8 +205,7 @@ ExperimentsOutcome RunExperiments(const Config& root, const CheckpointOptions& c
       outcome.runs.push_back(
           ReadFinishedRun(control.OpenGroup(StrCat("finished/", i)), configs[i], plants));
     }
-    log::Info("resuming from ", checkpoint.path, " (run ", first + 1, " of ", configs.size(),
-              ")");
+    log::Info("resuming from ", checkpoint.path, " (run ", first + 1, " of ", configs.size(), ")");
   }
   for (std::size_t i = first; i < configs.size(); ++i) {
     const Config& config = configs[i];

@@ -52,8 +52,8 @@ std::vector<Config> ExpandRuns(const Config& root);
 
 // Checkpoints of a document's runs (SPEC section 6).
 struct CheckpointOptions {
-  std::string path;      // checkpoint file; empty: no checkpoints
-  bool resume = false;   // continue from `path` if it exists (else start afresh)
+  std::string path;       // checkpoint file; empty: no checkpoints
+  bool resume = false;    // continue from `path` if it exists (else start afresh)
   double interval_s = 0;  // also write one every interval_s of run time (0: only when stopped)
   // Polled after every sample with (run index, samples done in that run): true writes a
   // checkpoint and stops. Empty: never stops.
