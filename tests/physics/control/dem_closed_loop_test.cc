@@ -4,6 +4,8 @@
 // ahead, compacted soil dropped behind) so the track exceeds the bin, the same seed gives the
 // same bits, and a stopped run resumes to the bit.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +19,7 @@
 #include "seedbed/core/error.h"
 #include "seedbed/scenario/bed.h"
 #include "tests/fixtures/cached_fixture.h"
+#include "tests/fixtures/run_seedbed.h"
 
 namespace seedbed::experiments {
 namespace {
@@ -248,6 +251,45 @@ TEST(DemClosedLoop, BadPlantConfigsAreNamed) {
       << error_of(missing);
   const std::string too_deep = error_of(RunConfig(1000, 240, 0.6));  // 45 mm below a 47 mm bed
   EXPECT_NE(too_deep.find("above the floor"), std::string::npos) << too_deep;
+}
+
+TEST(DemClosedLoop, CtrlCWritesACheckpointAndResumeFinishesTheRun) {
+  // `seedbed control` as a user runs it: SIGINT mid-run, then --resume (the bits of a resumed run
+  // are checked above; here the command line: exit status, files, the finished output).
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / StrCat("dem_ctrl_c_", ::getpid());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  testing::WriteText(dir / "run.yaml", RunConfig(1000, 290, 2.0));
+  const std::string out = (dir / "run.h5").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string log = (dir / "stopped.txt").string();
+    ::freopen(log.c_str(), "w", stdout);
+    ::freopen(log.c_str(), "a", stderr);
+    const std::string bin = testing::SeedbedBinary(), config = (dir / "run.yaml").string();
+    ::execl(bin.c_str(), bin.c_str(), "control", config.c_str(), "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::usleep(1500 * 1000);  // the 2 m run takes several seconds
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const std::string stopped = testing::ReadText(dir / "stopped.txt");
+  ASSERT_TRUE(WIFEXITED(status)) << stopped;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << stopped;
+  EXPECT_NE(stopped.find("continue with --resume"), std::string::npos) << stopped;
+  EXPECT_TRUE(fs::exists(dir / "run.checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(out));
+  const testing::CommandResult r =
+      testing::RunSeedbed({"control", (dir / "run.yaml").string(), "--out", out, "--resume"}, dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("resum"), std::string::npos) << r.err;
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(dir / "run.checkpoint.h5"));
+  fs::remove_all(dir);
 }
 
 TEST(DemClosedLoop, ExampleConfigIsValid) {
