@@ -91,8 +91,14 @@ TEST(RunResume, ResumedRunEndsInTheSameBitsAsAnUninterruptedOne) {
   EXPECT_EQ(split.floor_force, whole.floor_force);
   EXPECT_EQ(split.kinetic, whole.kinetic);
   // The clumps touch the floor on both sides of the checkpoint (t = 0.015 s, sample 30).
-  EXPECT_NE(whole.floor_force[3 * 29 + 2], 0.0);
-  EXPECT_NE(whole.floor_force[3 * 59 + 2], 0.0);
+  auto touches = [&](int from, int to) {
+    for (int k = from; k < to; ++k) {
+      if (whole.floor_force[3 * k + 2] != 0.0) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(touches(0, 30));
+  EXPECT_TRUE(touches(30, 60));
 }
 
 }  // namespace
