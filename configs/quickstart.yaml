@@ -1,6 +1,7 @@
-# The README's main job: a small seedbed (0.5 x 0.07 x 0.08 m, about 1200 clods) and one roller
-# pass with probes at v = 1.0 m/s, h = 40 mm. A few minutes on two cores; the default
-# representative slice is configs/slice.yaml.
+# The README's main job: a small seedbed (0.5 x 0.07 x 0.08 m, about 700 clods) and one roller
+# pass with probes at v = 1.0 m/s, h = 40 mm. About two minutes on two cores; the default
+# representative slice is configs/slice.yaml. The roller stops 50 mm before the far wall (the
+# default gap, one diameter, leaves too short a pass in a 0.5 m bed).
 seed: 1
 bed:
   length_m: 0.5
@@ -21,4 +22,5 @@ contact:
       restitution: 0.45
       friction: 0.33
       rolling_friction: 0.15
+roller: {exit_gap_m: 0.05}
 probes: {count: 9}
