@@ -34,11 +34,21 @@ struct RemoveAll : btOverlapCallback {
   bool processOverlap(btBroadphasePair&) override { return true; }
 };
 
+// Bullet's narrowphase runs only for the cross-check BulletPenetration, so its pools for contact
+// manifolds and collision algorithms (4096 of each by default, 6.4 MB) are kept small; Bullet
+// falls back to the heap when they run out.
+btDefaultCollisionConstructionInfo SmallPools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 16;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 16;
+  return info;
+}
+
 }  // namespace
 
 struct Broadphase::Impl {
   Options options;
-  btDefaultCollisionConfiguration configuration;
+  btDefaultCollisionConfiguration configuration{SmallPools()};
   btCollisionDispatcher dispatcher{&configuration};
   std::unique_ptr<btBroadphaseInterface> broadphase;
   std::unique_ptr<btCollisionWorld> world;
