@@ -269,11 +269,15 @@ TEST(DemClosedLoop, CtrlCWritesACheckpointAndResumeFinishesTheRun) {
     ::freopen(log.c_str(), "w", stdout);
     ::freopen(log.c_str(), "a", stderr);
     const std::string bin = testing::SeedbedBinary(), config = (dir / "run.yaml").string();
+    // A checkpoint every 50 ms of run time: its first file shows the run is in its loop (and
+    // its Ctrl-C handler installed), however slow the machine.
     ::execl(bin.c_str(), bin.c_str(), "control", config.c_str(), "--out", out.c_str(),
-            static_cast<char*>(nullptr));
+            "--checkpoint-interval", "0.05", static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  ::usleep(1500 * 1000);  // the 2 m run takes several seconds
+  const fs::path checkpoint = dir / "run.checkpoint.h5";
+  for (int k = 0; k < 1200 && !fs::exists(checkpoint); ++k) ::usleep(50 * 1000);
+  ASSERT_TRUE(fs::exists(checkpoint)) << "no checkpoint within 60 s";
   ::kill(pid, SIGINT);
   int status = 0;
   ::waitpid(pid, &status, 0);
