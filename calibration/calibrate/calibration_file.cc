@@ -55,6 +55,30 @@ std::vector<std::string> Names(const Problem& p) {
   return names;
 }
 
+// The cross-validation of each observation's surrogate, one row per observation (nothing when
+// there are none).
+void WriteSurrogates(io::Group& parent, const std::string& name,
+                     const std::vector<SurrogateSummary>& surrogates) {
+  if (surrogates.empty()) return;
+  io::Group s = parent.CreateGroup(name);
+  std::vector<std::string> kind, description;
+  std::vector<double> rmse, q2, max_abs, noise;
+  for (const auto& m : surrogates) {
+    kind.push_back(m.kind);
+    description.push_back(m.description);
+    rmse.push_back(m.loo_rmse);
+    q2.push_back(m.loo_q2);
+    max_abs.push_back(m.loo_max_abs);
+    noise.push_back(m.noise_std);
+  }
+  s.WriteStrings("kind", kind);
+  s.WriteStrings("description", description);
+  s.WriteVector("loo_rmse", rmse);
+  s.WriteVector("loo_q2", q2);
+  s.WriteVector("loo_max_abs", max_abs);
+  s.WriteVector("noise_std", noise);
+}
+
 void WriteProblem(io::H5File& f, const Problem& p) {
   io::Group config = f.CreateGroup("config");
   config.WriteString("calibrate", p.resolved_config);
@@ -197,24 +221,7 @@ void WriteRounds(io::H5File& f, const std::vector<RoundRecord>& rounds) {
     g.SetAttribute("confirm_point", static_cast<std::int64_t>(r.confirm_point));
     g.SetAttribute("chi2_confirmed", r.chi2_confirmed);
     g.SetAttribute("note", r.note);
-    if (r.surrogates.empty()) continue;
-    io::Group s = g.CreateGroup("surrogate");
-    std::vector<std::string> kind, description;
-    std::vector<double> rmse, q2, max_abs, noise;
-    for (const auto& m : r.surrogates) {
-      kind.push_back(m.kind);
-      description.push_back(m.description);
-      rmse.push_back(m.loo_rmse);
-      q2.push_back(m.loo_q2);
-      max_abs.push_back(m.loo_max_abs);
-      noise.push_back(m.noise_std);
-    }
-    s.WriteStrings("kind", kind);
-    s.WriteStrings("description", description);
-    s.WriteVector("loo_rmse", rmse);
-    s.WriteVector("loo_q2", q2);
-    s.WriteVector("loo_max_abs", max_abs);
-    s.WriteVector("noise_std", noise);
+    WriteSurrogates(g, "surrogate", r.surrogates);
   }
 }
 
@@ -242,24 +249,7 @@ void WriteResult(io::H5File& f, const CalibrationResult& r) {
   g.SetAttribute("chosen_round", static_cast<std::int64_t>(r.chosen_round));
   g.SetAttribute("chosen_point", static_cast<std::int64_t>(r.chosen_point));
   g.WriteString("material_yaml", r.material_yaml);
-  if (r.surrogates.empty()) return;
-  io::Group s = g.CreateGroup("surrogates");
-  std::vector<std::string> kind, description;
-  std::vector<double> rmse, q2, max_abs, noise;
-  for (const auto& m : r.surrogates) {
-    kind.push_back(m.kind);
-    description.push_back(m.description);
-    rmse.push_back(m.loo_rmse);
-    q2.push_back(m.loo_q2);
-    max_abs.push_back(m.loo_max_abs);
-    noise.push_back(m.noise_std);
-  }
-  s.WriteStrings("kind", kind);
-  s.WriteStrings("description", description);
-  s.WriteVector("loo_rmse", rmse);
-  s.WriteVector("loo_q2", q2);
-  s.WriteVector("loo_max_abs", max_abs);
-  s.WriteVector("noise_std", noise);
+  WriteSurrogates(g, "surrogates", r.surrogates);
 }
 
 }  // namespace
