@@ -27,9 +27,8 @@ std::string ErrorOf(const std::string& text, const CsvOptions& options = {}) {
 }
 
 TEST(Csv, ReadsTheReferenceBedWithCommentLines) {
-  // The bench bed (issue 2) lives next to the repository.
-  const std::string path = SEEDBED_SOURCE_DIR "/../shared/data/bed20k_spheres.csv";
-  if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " is not on this machine";
+  // The settled 20 000-sphere bed of bench scene (a).
+  const std::string path = SEEDBED_SOURCE_DIR "/bench/data/bed20k_spheres.csv";
   const CsvTable t = ReadCsv(path, {.required = {"x_m", "y_m", "z_m", "radius_m"}});
   ASSERT_EQ(t.Rows(), 20000u);
   EXPECT_EQ(t.Header(), (std::vector<std::string>{"x_m", "y_m", "z_m", "radius_m"}));
