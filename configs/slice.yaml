@@ -1,8 +1,9 @@
 # The default representative slice of the paper's soil bin (SPEC section 4): 0.8 m of travel,
 # 0.07 m across the roller axis (periodic: forces are scaled to the 1100 mm roller) and 0.2 m of
 # soil; the five fragment-soil clods at scale 0.6-1.5; EEPA with the paper's parameters.
-# docs/convergence.md shows that a wider, longer or deeper slice, or a smaller time step,
-# changes Fn0 and SC by less than the tolerance. The paper's full bin is configs/full_bin.yaml.
+# docs/convergence.md is the study of whether a wider, longer or deeper slice, a smaller time
+# step or another bed changes Fn0 and SC (partly run). The paper's full bin is
+# configs/full_bin.yaml.
 #   seedbed bed configs/slice.yaml --out out/slice/bed.h5
 #   seedbed compact configs/slice.yaml --bed out/slice/bed.h5 --speed 1.0 --depth 40 --out out/slice/pass.h5
 seed: 1
