@@ -23,4 +23,4 @@ contact:
       friction: 0.33
       rolling_friction: 0.15
 roller: {exit_gap_m: 0.05}
-probes: {count: 9}
+probes: {count: 9, depth_m: 0.025}  # the compacted layer is about 40 mm thick

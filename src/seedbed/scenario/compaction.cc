@@ -171,6 +171,17 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
     Fail("--depth = ", depth_mm, " mm is deeper than the bed (its surface is ", surface * 1e3,
          " mm above the floor)");
   }
+  // The probes go `probes.depth_m` below the compacted surface, which lies about h below the
+  // initial one; geometry does not touch geometry, so a stroke past the floor would push the tip
+  // through it and measure the floor's neighbourhood, not the soil.
+  const double floor_margin = surface - h - opt.probes.depth;
+  if (floor_margin < 0.01) {
+    log::Warning("compact: the probe tips reach about ", floor_margin * 1e3,
+                 " mm above the bin floor (surface ", surface * 1e3, " mm, depth ", depth_mm,
+                 " mm, probes.depth_m ", opt.probes.depth * 1e3,
+                 " mm): SC is then that of the soil on the floor; a shorter probes.depth_m or a "
+                 "deeper bed keeps them in the soil");
+  }
   const double R = 0.5 * opt.roller.diameter;
   // The roller's centre travels from -R - approach to L - R - exit_gap; it is fully in the bed
   // from about x = R on.
