@@ -2,7 +2,8 @@
 # 0.07 m across the roller axis (periodic: forces are scaled to the 1100 mm roller) and 0.2 m of
 # soil; the five fragment-soil clods at scale 0.6-1.5; EEPA with the paper's parameters.
 # docs/convergence.md is the study of whether a wider, longer or deeper slice, a smaller time
-# step or another bed changes Fn0 and SC (partly run). The paper's full bin is
+# step or another bed changes Fn0 and SC (partly run: a 0.105 m wide slice gave SC 25 % lower at
+# h = 40 mm, so this width is not converged for SC). The paper's full bin is
 # configs/full_bin.yaml.
 #   seedbed bed configs/slice.yaml --out out/slice/bed.h5
 #   seedbed compact configs/slice.yaml --bed out/slice/bed.h5 --speed 1.0 --depth 40 --out out/slice/pass.h5
