@@ -95,6 +95,15 @@ std::string CompactionResult::Describe() const {
                 SC_probe_kPa.size(), " probes)");
 }
 
+void RollerOptions::CheckBedLength(double bed_length) const {
+  if (bed_length - 0.5 * diameter - ExitGap() < diameter) {
+    Fail("bed.length_m = ", bed_length, " m is too short for a roller of ", diameter,
+         " m stopping ", ExitGap(),
+         " m before the far wall (roller.exit_gap_m): the bed must be at least 1.5 roller "
+         "diameters + exit_gap_m long");
+  }
+}
+
 CompactionOptions CompactionOptions::FromConfig(const Config& root) {
   CompactionOptions o;
   Config r = root.ChildOrEmpty("roller");
@@ -183,14 +192,7 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
                  "deeper bed keeps them in the soil");
   }
   const double R = 0.5 * opt.roller.diameter;
-  // The roller's centre travels from -R - approach to L - R - exit_gap; it is fully in the bed
-  // from about x = R on.
-  if (bin.length - R - opt.roller.ExitGap() < 2 * R) {
-    Fail("bed.length_m = ", bin.length, " m is too short for a roller of ", opt.roller.diameter,
-         " m stopping ", opt.roller.ExitGap(),
-         " m before the far wall (roller.exit_gap_m): the bed "
-         "must be at least 1.5 roller diameters + exit_gap_m long");
-  }
+  opt.roller.CheckBedLength(bin.length);
 
   bin.AddWalls(*scene);
   dynamics::World& world = scene->world();

@@ -53,6 +53,9 @@ struct RollerOptions {
   double exit_gap = -1;  // < 0: one diameter
   double lift_speed = 0.2;
   double ExitGap() const { return exit_gap < 0 ? diameter : exit_gap; }
+  // Fails unless a bed of `bed_length` leaves the roller a full-contact stretch: its centre
+  // travels to L - R - exit_gap and is fully in the bed from about x = R on.
+  void CheckBedLength(double bed_length) const;
 };
 
 struct ProbeOptions {

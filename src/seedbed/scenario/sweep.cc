@@ -1009,15 +1009,7 @@ SweepResult RunSweep(const Config& root, const SweepOptions& options) {
     Fail(root.Origin(), ": probes.count = ", s.compaction.probes.count,
          ": a sweep needs at least 2 probes per pass (SC_std_kPa is their standard error)");
   }
-  {
-    const RollerOptions& roller = s.compaction.roller;
-    if (bed.bin.length - 0.5 * roller.diameter - roller.ExitGap() < roller.diameter) {
-      Fail("bed.length_m = ", bed.bin.length, " m is too short for a roller of ", roller.diameter,
-           " m stopping ", roller.ExitGap(),
-           " m before the far wall (roller.exit_gap_m): the bed "
-           "must be at least 1.5 roller diameters + exit_gap_m long");
-    }
-  }
+  s.compaction.roller.CheckBedLength(bed.bin.length);
   for (double h : s.grid.depths_mm) {
     if (h * 1e-3 >= bed.bin.depth) {
       Fail(root.Origin(), ": sweep.depths_mm: ", h,
