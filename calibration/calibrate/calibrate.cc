@@ -52,6 +52,16 @@ std::string Fmt(double v, int digits = 4) {
   return buf;
 }
 
+// What the calibration file records of each surrogate: kind and its cross-validation.
+std::vector<SurrogateSummary> Summarise(const std::vector<std::unique_ptr<Surrogate>>& s) {
+  std::vector<SurrogateSummary> out;
+  for (const auto& m : s) {
+    out.push_back({std::string(SurrogateKindName(m->Kind())), m->Describe(), m->Loo().rmse,
+                   m->Loo().q2, m->Loo().max_abs, m->NoiseStd()});
+  }
+  return out;
+}
+
 class Driver {
  public:
   Driver(const Problem& p, const std::string& out, Executor& ex, const CalibrateOptions& o)
@@ -396,11 +406,7 @@ std::vector<std::unique_ptr<Surrogate>> Driver::FitSurrogates(RoundRecord* round
   }
   if (round) {
     round->fitted_points = static_cast<int>(done.size());
-    round->surrogates.clear();
-    for (const auto& m : s) {
-      round->surrogates.push_back({std::string(SurrogateKindName(m->Kind())), m->Describe(),
-                                   m->Loo().rmse, m->Loo().q2, m->Loo().max_abs, m->NoiseStd()});
-    }
+    round->surrogates = Summarise(s);
   }
   return s;
 }
@@ -473,11 +479,7 @@ void Driver::Finalise() {
   res.theta = chosen.optimum_theta;
   // Uncertainty at that optimum with the surrogates of every run made.
   const auto s = FitSurrogates(nullptr);
-  res.surrogates.clear();
-  for (const auto& m : s) {
-    res.surrogates.push_back({std::string(SurrogateKindName(m->Kind())), m->Describe(),
-                              m->Loo().rmse, m->Loo().q2, m->Loo().max_abs, m->NoiseStd()});
-  }
+  res.surrogates = Summarise(s);
   const Eigen::VectorXd sigma = Weights(s);
   const LeastSquaresProblem lsq = MakeProblem(p_, s, sigma);
   LeastSquaresFit at = EvaluateLeastSquares(lsq, chosen.optimum_u);
