@@ -513,8 +513,17 @@ void Driver::Finalise() {
   res.simulated = confirm.observations;
   res.surrogate = at.predicted;
   res.chi2 = Misfit(confirm);
-  res.rms_relative =
-      std::sqrt(((res.simulated - res.measured).array() / res.measured.array()).square().mean());
+  // Relative to the measured value, over the observations where it is not zero (a probe SC of 0
+  // has no relative error); 0 when there is none.
+  double sum2 = 0;
+  int counted = 0;
+  for (Eigen::Index i = 0; i < res.measured.size(); ++i) {
+    if (res.measured(i) == 0) continue;
+    const double rel = (res.simulated(i) - res.measured(i)) / res.measured(i);
+    sum2 += rel * rel;
+    ++counted;
+  }
+  res.rms_relative = counted > 0 ? std::sqrt(sum2 / counted) : 0;
   res.material_yaml =
       MaterialYaml(p_, res.theta,
                    StrCat("Calibrated by `seedbed calibrate ", p_.config_path, "` (", out_,

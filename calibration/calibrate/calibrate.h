@@ -91,10 +91,10 @@ struct CalibrationResult {
   Eigen::VectorXd measured, sigma, simulated, surrogate;  // per observation
   std::vector<SurrogateSummary> surrogates;  // the final surrogates (every run), per observation
   double chi2 = 0;                           // confirmed misfit of the chosen point
-  double rms_relative = 0;                   // sqrt(mean ((DEM - measured) / measured)^2)
-  int dem_runs = 0;       // points run (done or failed), this and earlier invocations
-  double dem_wall_s = 0;  // sum of the runs' wall times
-  double wall_s = 0;      // this invocation
+  double rms_relative = 0;  // sqrt(mean ((DEM - measured) / measured)^2) where measured != 0
+  int dem_runs = 0;         // points run (done or failed), this and earlier invocations
+  double dem_wall_s = 0;    // sum of the runs' wall times
+  double wall_s = 0;        // this invocation
   std::string material_yaml;
   std::vector<std::string> plots;
   std::string Summary(const Problem& problem) const;  // what the CLI prints

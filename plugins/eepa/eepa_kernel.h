@@ -141,19 +141,18 @@ struct EepaNormalResult {
   int branch = kEepaLoading;
 };
 
-// Hysteretic normal force at overlap delta > 0 (k1 = EepaK1(p, r_eff)); updates h on the virgin
-// branch only.
+// Hysteretic normal force at overlap delta > 0 (k1 = EepaK1(p, r_eff)) with delta_n = delta^n;
+// updates h on the virgin branch only.
 template <class T>
-EepaNormalResult<T> EepaNormal(const EepaParams<T>& p, const T& k1, const T& delta,
-                               const T& radius_a, const T& radius_b, const T& r_eff,
-                               EepaHistory<T>& h) {
+EepaNormalResult<T> EepaNormalFromPower(const EepaParams<T>& p, const T& k1, const T& delta,
+                                        const T& delta_n, const T& radius_a, const T& radius_b,
+                                        const T& r_eff, EepaHistory<T>& h) {
   const T k2 = k1 * p.inv_one_minus_lambda;
-  const T dn = Pow(delta, p.n);
-  const T virgin = k1 * dn;
-  const T line = k2 * (dn - h.delta_p_n);
+  const T virgin = k1 * delta_n;
+  const T line = k2 * (delta_n - h.delta_p_n);
   if (line >= virgin) {
     h.delta_max = delta;
-    h.delta_p_n = p.plasticity_ratio * dn;
+    h.delta_p_n = p.plasticity_ratio * delta_n;
     h.k_adh = EepaAdhesionFor(p, k2, delta, h.delta_p_n, radius_a, radius_b, r_eff).k_adh;
     return {p.pull_off_force + virgin, virgin + h.k_adh * Pow(delta, p.chi), kEepaLoading};
   }
@@ -162,12 +161,25 @@ EepaNormalResult<T> EepaNormal(const EepaParams<T>& p, const T& k1, const T& del
   return {p.pull_off_force - adhesive, T(0), kEepaAdhesive};
 }
 
+// The same computing delta^n.
+template <class T>
+EepaNormalResult<T> EepaNormal(const EepaParams<T>& p, const T& k1, const T& delta,
+                               const T& radius_a, const T& radius_b, const T& r_eff,
+                               EepaHistory<T>& h) {
+  return EepaNormalFromPower(p, k1, delta, Pow(delta, p.n), radius_a, radius_b, r_eff, h);
+}
+
 // k_tau = xi_tm n k1 d^(n-1): xi_tm times the virgin-loading tangent stiffness [N/m] (SPEC
 // section 3; n = 1 gives Thakur's (2/7) k1 for xi_tm = 2/7).
 template <class T>
+T EepaTangentialStiffnessOfPower(const EepaParams<T>& p, const T& k1, const T& delta_n1,
+                                 const T& multiplier) {
+  return multiplier * p.n.value * k1 * delta_n1;
+}
+template <class T>
 T EepaTangentialStiffness(const EepaParams<T>& p, const T& k1, const T& delta,
                           const T& multiplier) {
-  return multiplier * p.n.value * k1 * Pow(delta, p.n_minus_one);
+  return EepaTangentialStiffnessOfPower(p, k1, Pow(delta, p.n_minus_one), multiplier);
 }
 
 // Duration [s] of a head-on impact at `speed` along the virgin curve and back down the k2 line to

@@ -115,20 +115,40 @@ ContactOutput<T> EvaluateGranular(const GranularParams<T>& p, const State& c, T*
     return out;
   }
 
+  // The square roots of R* and delta are taken once and shared by the normal law, the tangential
+  // stiffness and the damping: Hertz needs sqrt(R* delta) three times, EEPA with n = 3/2 sqrt(R*)
+  // for k1 and sqrt(delta) for delta^n, delta^(n-1) and the damping stiffness.
+  T sqrt_r(0), sqrt_d(0), sqrt_rd(0);  // sqrt(R*), sqrt(delta), sqrt(R* delta)
+  if (N != NormalLaw::kLinear || p.damping == DampingLaw::kEdem ||
+      p.tangential == TangentialLaw::kMindlin) {
+    sqrt_r = sqrt(T(c.r_eff));
+    sqrt_d = sqrt(delta);
+    sqrt_rd = sqrt_r * sqrt_d;
+  }
+
   // 1. Normal force and the load of the Coulomb limit.
   T f_hys, load;
-  [[maybe_unused]] T k1;
+  [[maybe_unused]] T k1, delta_n1;  // eepa: k1 and delta^(n-1)
   if constexpr (N == NormalLaw::kHertz) {
-    f_hys = HertzNormalForce(p.youngs_eff, T(c.r_eff), delta);
+    f_hys = HertzNormalForceOfRoot(p.youngs_eff, sqrt_rd, delta);
     load = f_hys;
   } else if constexpr (N == NormalLaw::kLinear) {
     f_hys = LinearNormalForce(p.normal_stiffness, delta);
     load = f_hys;
   } else {
     EepaHistory<T> h{history[0], history[1], history[2]};
-    k1 = EepaK1(p.eepa, T(c.r_eff));
-    const EepaNormalResult<T> r =
-        EepaNormal(p.eepa, k1, delta, T(c.radius_a), T(c.radius_b), T(c.r_eff), h);
+    T delta_n;
+    if (p.eepa.n.halves == 3) {  // n = 3/2, the paper's value: k1 = (4/3) E* sqrt(R*)
+      k1 = T(4.0 / 3.0) * p.eepa.youngs_eff * sqrt_r;
+      delta_n1 = sqrt_d;
+      delta_n = delta * sqrt_d;
+    } else {
+      k1 = EepaK1(p.eepa, T(c.r_eff));
+      delta_n1 = Pow(delta, p.eepa.n_minus_one);
+      delta_n = delta_n1 * delta;
+    }
+    const EepaNormalResult<T> r = EepaNormalFromPower(p.eepa, k1, delta, delta_n, T(c.radius_a),
+                                                      T(c.radius_b), T(c.r_eff), h);
     history[0] = h.delta_max;
     history[1] = h.delta_p_n;
     history[2] = h.k_adh;
@@ -140,12 +160,12 @@ ContactOutput<T> EvaluateGranular(const GranularParams<T>& p, const State& c, T*
   // Tangential stiffness (slot 3), needed first by the linear damping.
   T k_t(0);
   if (p.tangential == TangentialLaw::kMindlin) {
-    k_t = MindlinTangentialStiffness(p.shear_eff, T(c.r_eff), delta);
+    k_t = MindlinTangentialStiffnessOfRoot(p.shear_eff, sqrt_rd);
   } else if (p.tangential == TangentialLaw::kLinear) {
     k_t = p.tangential_stiffness;
   } else if constexpr (N == NormalLaw::kEepa) {
     if (p.tangential == TangentialLaw::kEepa) {
-      k_t = EepaTangentialStiffness(p.eepa, k1, delta, p.tangential_stiffness_multiplier);
+      k_t = EepaTangentialStiffnessOfPower(p.eepa, k1, delta_n1, p.tangential_stiffness_multiplier);
     }
   }
 
@@ -154,8 +174,7 @@ ContactOutput<T> EvaluateGranular(const GranularParams<T>& p, const State& c, T*
   const Vec3T<T> v_t = c.v_rel - v_n * c.normal;
   T c_n(0), c_t(0);
   if (p.damping == DampingLaw::kEdem) {
-    c_n =
-        EdemDampingCoefficient(p.beta, T(T(2) * p.youngs_eff * sqrt(c.r_eff * delta)), T(c.m_eff));
+    c_n = EdemDampingCoefficient(p.beta, T(T(2) * p.youngs_eff * sqrt_rd), T(c.m_eff));
     c_t = c_n * p.edem_tangential_ratio;
   } else if (p.damping == DampingLaw::kLinear) {
     c_n = LinearDampingCoefficient(p.beta, p.normal_stiffness, T(c.m_eff));

@@ -21,16 +21,25 @@
 
 namespace seedbed::contact::kernel {
 
+// The Hertz force and the Mindlin stiffness from root = sqrt(R* delta), when it is known already.
+template <class T>
+T HertzNormalForceOfRoot(const T& youngs_eff, const T& root, const T& delta) {
+  return T(4.0 / 3.0) * youngs_eff * root * delta;
+}
 template <class T>
 T HertzNormalForce(const T& youngs_eff, const T& r_eff, const T& delta) {
   using std::sqrt;
-  return T(4.0 / 3.0) * youngs_eff * sqrt(r_eff) * delta * sqrt(delta);
+  return HertzNormalForceOfRoot(youngs_eff, T(sqrt(r_eff) * sqrt(delta)), delta);
 }
 
 template <class T>
+T MindlinTangentialStiffnessOfRoot(const T& shear_eff, const T& root) {
+  return T(8) * shear_eff * root;
+}
+template <class T>
 T MindlinTangentialStiffness(const T& shear_eff, const T& r_eff, const T& delta) {
   using std::sqrt;
-  return T(8) * shear_eff * sqrt(r_eff * delta);
+  return MindlinTangentialStiffnessOfRoot(shear_eff, T(sqrt(r_eff) * sqrt(delta)));
 }
 
 inline double HertzContactDuration(double youngs_eff, double r_eff, double m_eff, double speed) {

@@ -54,10 +54,15 @@ inline bool SphereContact(const particles::ParticleStore& store, const collision
   const double rsum = sa.radius + sb.radius;
   if (dist2 >= rsum * rsum) return false;
   const double dist = std::sqrt(dist2);
-  const Vec3 normal = dist > 0 ? Vec3(d / dist) : Vec3::UnitZ();
+  const int A = p.clump_a, B = p.clump_b;
+  const double mass_a = store.mass[A], mass_b = store.mass[B];
+  const double msum = mass_a + mass_b;
+  // 1/dist, 1/rsum and 1/msum from one division (coincident centres: dist taken as 1, n = z).
+  const double dist_or_1 = dist > 0 ? dist : 1;
+  const double inv_all = 1 / (dist_or_1 * rsum * msum);
+  const Vec3 normal = dist > 0 ? Vec3(d * (inv_all * rsum * msum)) : Vec3::UnitZ();
   const double overlap = rsum - dist;
   const Vec3 point = sa.centre + normal * (sa.radius - 0.5 * overlap);
-  const int A = p.clump_a, B = p.clump_b;
   arm_a = point - store.position[A];
   arm_b = point - (store.position[B] + shift);
   const Vec3& wa = store.angular_velocity[A];
@@ -71,8 +76,8 @@ inline bool SphereContact(const particles::ParticleStore& store, const collision
   s.arm_b = arm_b.norm();
   s.radius_a = sa.radius;
   s.radius_b = sb.radius;
-  s.r_eff = sa.radius * sb.radius / rsum;
-  s.m_eff = store.mass[A] * store.mass[B] / (store.mass[A] + store.mass[B]);
+  s.r_eff = sa.radius * sb.radius * (inv_all * dist_or_1 * msum);
+  s.m_eff = mass_a * mass_b * (inv_all * dist_or_1 * rsum);
   s.dt = dt;
   return true;
 }

@@ -48,32 +48,65 @@ void AccumulatePairForces(const collision::Incidence& incidence,
 
 namespace {
 
-// sin and cos of x; for the small angles of one time step by their series, to full double
-// precision (the first omitted terms are below 2e-20 relative for |x| < 0.01).
+// The series of sin(x)/x and cos(x) in x2 = x^2, to full double precision for x2 < 1e-4 (the
+// first omitted terms are below 2e-20 relative); multiplications only.
+inline double SinOverX(double x2) {
+  constexpr double k6 = 1.0 / 6, k20 = 1.0 / 20, k42 = 1.0 / 42, k72 = 1.0 / 72;
+  return 1 - x2 * k6 * (1 - x2 * k20 * (1 - x2 * k42 * (1 - x2 * k72)));
+}
+inline double CosSeries(double x2) {
+  constexpr double k2 = 0.5, k12 = 1.0 / 12, k30 = 1.0 / 30, k56 = 1.0 / 56;
+  return 1 - x2 * k2 * (1 - x2 * k12 * (1 - x2 * k30 * (1 - x2 * k56)));
+}
+
+// sin and cos of x; for the small angles of one time step by their series.
 inline void SinCos(double x, double& s, double& c) {
   const double x2 = x * x;
   if (x2 < 1e-4) {
-    s = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42 * (1 - x2 / 72))));
-    c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56)));
+    s = x * SinOverX(x2);
+    c = CosSeries(x2);
   } else {
     s = std::sin(x);
     c = std::cos(x);
   }
 }
 
+// q / |q| for a q whose norm is 1 to rounding (a product of unit quaternions): one Newton step
+// for 1/sqrt(|q|^2), exact to double precision when ||q|^2 - 1| < 1e-8; else the full division.
+inline void Renormalize(Quat& q) {
+  const double n2 = q.squaredNorm();
+  const double e = n2 - 1;
+  if (std::abs(e) < 1e-8) {
+    q.coeffs() *= 1 - 0.5 * e;
+  } else {
+    q.coeffs() /= std::sqrt(n2);
+  }
+}
+
 }  // namespace
 
-void RotateFree(Quat& q, const Vec3& inertia, const Vec3& angular_momentum, double dt) {
-  if (inertia.x() == inertia.y() && inertia.y() == inertia.z()) {
-    // A sphere: one exact rotation about w = L / I.
-    const Vec3 w = angular_momentum / inertia.x();
-    const double rate = w.norm();
-    if (rate > 0) {
-      double s, c;
-      SinCos(0.5 * rate * dt, s, c);
-      const Vec3 axis = w * (s / rate);
+void RotateFree(Quat& q, const Vec3& inv_inertia, const Vec3& angular_momentum, double dt) {
+  if (inv_inertia.x() == inv_inertia.y() && inv_inertia.y() == inv_inertia.z()) {
+    // A sphere: one exact rotation by |w| dt about w = L / I, q <- (cos x, sin x w/|w|) q with
+    // x = |w| dt / 2. For the small angles of a time step sin(x)/|w| and cos(x) come from the
+    // series in x^2, so no square root or division lies on the dependency chain.
+    const Vec3 w = angular_momentum * inv_inertia.x();
+    const double rate2 = w.squaredNorm();
+    if (rate2 > 0) {
+      const double x2 = 0.25 * dt * dt * rate2;
+      double c, s_over_rate;
+      if (x2 < 1e-4) {
+        s_over_rate = 0.5 * dt * SinOverX(x2);
+        c = CosSeries(x2);
+      } else {
+        const double rate = std::sqrt(rate2);
+        const double x = 0.5 * rate * dt;
+        s_over_rate = std::sin(x) / rate;
+        c = std::cos(x);
+      }
+      const Vec3 axis = w * s_over_rate;
       q = Quat(c, axis.x(), axis.y(), axis.z()) * q;
-      q.normalize();
+      Renormalize(q);
     }
     return;
   }
@@ -83,7 +116,7 @@ void RotateFree(Quat& q, const Vec3& inertia, const Vec3& angular_momentum, doub
   double w = q.w(), x = q.x(), y = q.y(), z = q.z();
   auto sub = [&]<int k>(double h) {
     double s, c;
-    SinCos(0.5 * pi[k] / inertia[k] * h, s, c);
+    SinCos(0.5 * pi[k] * inv_inertia[k] * h, s, c);
     // q <- q * (c, s e_k), written out for each axis.
     double nw, nx, ny, nz;
     if constexpr (k == 0) {
@@ -108,7 +141,7 @@ void RotateFree(Quat& q, const Vec3& inertia, const Vec3& angular_momentum, doub
   sub.template operator()<1>(half);
   sub.template operator()<0>(half);
   q = Quat(w, x, y, z);
-  q.normalize();
+  Renormalize(q);
 }
 
 namespace {
@@ -117,7 +150,7 @@ inline void IntegrateClump(int i, const Vec3& gravity, double dt, particles::Par
   store.velocity[i] += (store.force[i] * store.inv_mass[i] + gravity) * dt;
   store.position[i] += store.velocity[i] * dt;
   store.angular_momentum[i] += store.torque[i] * dt;
-  RotateFree(store.orientation[i], store.inertia[i], store.angular_momentum[i], dt);
+  RotateFree(store.orientation[i], store.inv_inertia[i], store.angular_momentum[i], dt);
   store.angular_velocity[i] = store.AngularVelocityOf(i);
 }
 

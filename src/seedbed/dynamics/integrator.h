@@ -52,7 +52,8 @@ AdvanceFlags AdvanceClumps(const collision::Incidence& incidence,
                            const contact::PairForces& geometry_forces, const Vec3& gravity,
                            double dt, const AdvanceChecks& checks, particles::ParticleStore& store);
 
-// Free rotation of one body for dt: updates q (body -> world) with L fixed. Exposed for tests.
-void RotateFree(Quat& q, const Vec3& inertia, const Vec3& angular_momentum, double dt);
+// Free rotation of one body for dt: updates q (body -> world) with L fixed; inv_inertia holds the
+// inverse principal moments. Exposed for tests.
+void RotateFree(Quat& q, const Vec3& inv_inertia, const Vec3& angular_momentum, double dt);
 
 }  // namespace seedbed::dynamics

@@ -27,7 +27,7 @@ using io::testing::TempDir;
 
 // A 0.3 x 0.06 x 0.03 m periodic slice of about 130 clods, an 80 mm roller and two shallow, fast
 // probes: a bed in a few seconds, a pass in a few.
-constexpr const char* kScenario = R"(seed: 5
+constexpr const char* kScenarioTail = R"(
 bed:
   length_m: 0.3
   width_m: 0.06
@@ -81,7 +81,7 @@ class CountingExecutor final : public Executor {
 TEST(CalibrateSyntheticTruth, RecoversAHiddenFrictionWithinItsUncertaintyAndResumes) {
   TempDir dir;
   const std::string scenario = dir.File("scenario.yaml");
-  std::ofstream(scenario) << kScenario;
+  std::ofstream(scenario) << "seed: 5" << kScenarioTail;
 
   // The "field": the simulator at the hidden value, with the overrides a calibration run uses.
   const std::vector<std::string> truth{"output.snapshot_interval_s=0",
@@ -92,9 +92,10 @@ TEST(CalibrateSyntheticTruth, RecoversAHiddenFrictionWithinItsUncertaintyAndResu
       truth_config, dir.File("truth_bed.h5"), kSpeed, kDepth, dir.File("truth_pass.h5"), false);
   ASSERT_GT(measured.Fn0_N, 0);
   // Stds of the order of the DEM's own scatter on a bed this small (each run is its own bed and
-  // pass): 15 % of Fn0; SC of two shallow probes is mostly scatter.
+  // pass): 15 % of Fn0; SC of two shallow probes is mostly scatter: one probe meets a clod or
+  // misses it, 0 to about 40 kPa from bed to bed whatever the friction.
   const double fn0_std = 0.15 * measured.Fn0_N;
-  const double sc_std = std::max(0.5 * measured.SC_kPa, 2.0);
+  const double sc_std = std::max(0.5 * measured.SC_kPa, 20.0);
   std::ofstream(dir.File("field.csv"))
       << "speed_mps,depth_mm,SC_kPa,SC_std_kPa,Fn0_N,Fn0_std_N\n"
       << kSpeed << "," << kDepth << "," << io::FormatDouble(measured.SC_kPa) << ","

@@ -54,7 +54,7 @@ TEST(AsymmetricTop, ConservesAngularMomentumAndEnergy) {
   double max_err = 0;
   double min_w2 = 1e9;
   for (int i = 0; i < 200000; ++i) {  // 200 s, several flips of the intermediate axis
-    dynamics::RotateFree(q, inertia, L, dt);
+    dynamics::RotateFree(q, inertia.cwiseInverse(), L, dt);
     max_err = std::max(max_err, std::abs(energy(q) - e0) / e0);
     const Vec3 w = (q.conjugate() * L).cwiseQuotient(inertia);
     min_w2 = std::min(min_w2, w.y());
