@@ -239,8 +239,11 @@ double ForcePass::StoredEnergy(const particles::ParticleStore& store,
                                const collision::NeighborList& list,
                                const HistoryStore& sphere_history,
                                const HistoryStore& geometry_history, double dt) const {
+  // The contacts go to the models in blocks of kBlock: a bounded buffer (collecting a whole
+  // class range first cost 170 bytes per contact at the peak).
   double sum = 0;
   std::vector<ContactState> states;
+  states.reserve(kBlock);
   Vec3 arm_a, arm_b;
   const Vec3 period = list.Period();
   auto flush = [&](std::uint32_t cls) {
@@ -254,6 +257,7 @@ double ForcePass::StoredEnergy(const particles::ParticleStore& store,
       if (!SphereContact(store, list.sphere_pairs()[k], period, dt, s, arm_a, arm_b)) continue;
       s.history = const_cast<double*>(sphere_history.Slots(k));
       states.push_back(s);
+      if (states.size() == static_cast<std::size_t>(kBlock)) flush(r.pair_class);
     }
     flush(r.pair_class);
   }
@@ -265,6 +269,7 @@ double ForcePass::StoredEnergy(const particles::ParticleStore& store,
       if (!GeometryContact(store, geometries[p.geometry], p, period, dt, s, arm_a, arm_b)) continue;
       s.history = const_cast<double*>(geometry_history.Slots(k));
       states.push_back(s);
+      if (states.size() == static_cast<std::size_t>(kBlock)) flush(r.pair_class);
     }
     flush(r.pair_class);
   }
