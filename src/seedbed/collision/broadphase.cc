@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "seedbed/collision/bullet.h"
@@ -19,16 +20,27 @@ constexpr int kReal = 1 << 8;
 constexpr int kGhost = 1 << 9;
 int MaskOf(int group) { return group == kReal ? (kReal | kGhost) : kReal; }
 
+// A clump in Bullet: a broadphase proxy holding its box (and a ghost proxy one period below
+// while it is near the seam). The proxies' client pointer encodes the clump index and whether
+// it is the ghost: 2 * index + ghost + 1 (never null).
 struct Body {
-  std::unique_ptr<btCollisionObject> object;
-  std::unique_ptr<btCollisionObject> ghost;
-  std::unique_ptr<btCollisionShape> shape;
-  std::vector<std::unique_ptr<btSphereShape>> children;
+  btBroadphaseProxy* proxy = nullptr;
+  btBroadphaseProxy* ghost = nullptr;
   Aabb placed;    // box in broadphase coordinates
   int image = 0;  // periods subtracted to place it
 };
 
-// Removes every pair from a pair cache at once (removing objects one by one makes Bullet scan
+void* Encode(int index, bool ghost) {
+  return reinterpret_cast<void*>(static_cast<std::intptr_t>(2 * index + (ghost ? 1 : 0) + 1));
+}
+int DecodeIndex(const void* client) {
+  return static_cast<int>((reinterpret_cast<std::intptr_t>(client) - 1) / 2);
+}
+bool DecodeGhost(const void* client) {
+  return ((reinterpret_cast<std::intptr_t>(client) - 1) & 1) != 0;
+}
+
+// Removes every pair from a pair cache at once (removing proxies one by one makes Bullet scan
 // all pairs for each of them).
 struct RemoveAll : btOverlapCallback {
   bool processOverlap(btBroadphasePair&) override { return true; }
@@ -44,6 +56,33 @@ btDefaultCollisionConstructionInfo SmallPools() {
   return info;
 }
 
+// The shape of clump i as Bullet sees it: a sphere for a single centred sphere, else a compound
+// of spheres with zero margin (the union of the child spheres exactly).
+struct ClumpShape {
+  std::unique_ptr<btCollisionShape> shape;
+  std::vector<std::unique_ptr<btSphereShape>> children;
+};
+
+ClumpShape MakeClumpShape(const particles::ParticleStore& store, int i) {
+  ClumpShape out;
+  const int s0 = store.first_sphere[i], s1 = store.first_sphere[i + 1];
+  if (s1 - s0 == 1 && store.sphere_offset[s0].isZero(0.0)) {
+    out.shape = std::make_unique<btSphereShape>(store.sphere_radius[s0]);
+    return out;
+  }
+  auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false, s1 - s0);
+  for (int s = s0; s < s1; ++s) {
+    out.children.push_back(std::make_unique<btSphereShape>(store.sphere_radius[s]));
+    btTransform local;
+    local.setIdentity();
+    local.setOrigin(ToBt(store.sphere_offset[s]));
+    compound->addChildShape(local, out.children.back().get());
+  }
+  compound->setMargin(0);
+  out.shape = std::move(compound);
+  return out;
+}
+
 }  // namespace
 
 struct Broadphase::Impl {
@@ -51,7 +90,7 @@ struct Broadphase::Impl {
   btDefaultCollisionConfiguration configuration{SmallPools()};
   btCollisionDispatcher dispatcher{&configuration};
   std::unique_ptr<btBroadphaseInterface> broadphase;
-  std::unique_ptr<btCollisionWorld> world;
+  std::unique_ptr<btCollisionWorld> world;  // for BulletPenetration only; holds no objects
   int capacity = 0;
   std::vector<Body> clumps;
   int num_ghosts = 0;
@@ -60,24 +99,23 @@ struct Broadphase::Impl {
 
   ~Impl() { Clear(); }
 
-  // Takes every object out of Bullet's world (pairs first, in one sweep).
-  std::vector<btCollisionObject*> Clear() {
-    std::vector<btCollisionObject*> objects;
-    if (!world) return objects;
+  // Destroys every proxy (pairs first, in one sweep); the bodies keep their boxes.
+  void Clear() {
+    if (!broadphase) return;
     RemoveAll remove_all;
     broadphase->getOverlappingPairCache()->processAllOverlappingPairs(&remove_all, &dispatcher);
-    for (int i = world->getNumCollisionObjects() - 1; i >= 0; --i) {
-      objects.push_back(world->getCollisionObjectArray()[i]);
-      world->removeCollisionObject(objects.back());
+    for (Body& body : clumps) {
+      if (body.ghost) broadphase->destroyProxy(body.ghost, &dispatcher), body.ghost = nullptr;
+      if (body.proxy) broadphase->destroyProxy(body.proxy, &dispatcher), body.proxy = nullptr;
     }
-    std::reverse(objects.begin(), objects.end());
-    return objects;
   }
 
   // (Re)creates Bullet's broadphase. Sweep-and-prune preallocates `capacity` handles; when the
-  // clumps and ghosts outgrow it, every object moves to a new, larger one.
+  // clumps and ghosts outgrow it, every proxy moves to a new, larger one.
   void Create(int needed) {
-    std::vector<btCollisionObject*> objects = Clear();
+    std::vector<std::uint8_t> ghosted(clumps.size());
+    for (std::size_t i = 0; i < clumps.size(); ++i) ghosted[i] = clumps[i].ghost != nullptr;
+    Clear();
     world.reset();
     if (options.algorithm == BroadphaseAlgorithm::kDynamicTree) {
       broadphase = std::make_unique<btDbvtBroadphase>();
@@ -91,14 +129,22 @@ struct Broadphase::Impl {
           ToBt(w.lo - pad), ToBt(w.hi + pad), static_cast<unsigned>(capacity), nullptr, true);
     }
     world = std::make_unique<btCollisionWorld>(&dispatcher, broadphase.get(), &configuration);
-    for (auto* object : objects) {
-      const int group = object->getUserIndex3();
-      world->addCollisionObject(object, group, MaskOf(group));
+    Vec3 period = Vec3::Zero();
+    if (options.periodic.Enabled()) period[options.periodic.axis] = options.periodic.Length();
+    for (std::size_t i = 0; i < clumps.size(); ++i) {
+      const int index = static_cast<int>(i);
+      clumps[i].proxy = NewProxy(clumps[i].placed, index, false);
+      if (ghosted[i]) clumps[i].ghost = NewProxy(clumps[i].placed.Shifted(-period), index, true);
     }
   }
 
-  void Place(btCollisionObject* object, const Aabb& box) {
-    btBroadphaseProxy* proxy = object->getBroadphaseHandle();
+  btBroadphaseProxy* NewProxy(const Aabb& box, int index, bool ghost) {
+    const int group = ghost ? kGhost : kReal;
+    return broadphase->createProxy(ToBt(box.lo), ToBt(box.hi), SPHERE_SHAPE_PROXYTYPE,
+                                   Encode(index, ghost), group, MaskOf(group), &dispatcher);
+  }
+
+  void Place(btBroadphaseProxy* proxy, const Aabb& box) {
     if (options.algorithm == BroadphaseAlgorithm::kDynamicTree) {
       // The forced update keeps the tree leaf exactly equal to the box (the plain setAabb keeps
       // an enlarged leaf when the new box fits inside the old one).
@@ -107,19 +153,6 @@ struct Broadphase::Impl {
     } else {
       broadphase->setAabb(proxy, ToBt(box.lo), ToBt(box.hi), &dispatcher);
     }
-  }
-
-  std::unique_ptr<btCollisionObject> NewObject(btCollisionShape* shape, int index, int group,
-                                               const btTransform& pose) {
-    auto object = std::make_unique<btCollisionObject>();
-    object->setCollisionShape(shape);
-    // Placed before insertion: sweep-and-prune inserts by sorting, so an object inserted at the
-    // origin and moved later would first overlap everything else inserted there.
-    object->setWorldTransform(pose);
-    object->setUserIndex(index);
-    object->setUserIndex3(group);
-    world->addCollisionObject(object.get(), group, MaskOf(group));
-    return object;
   }
 
   void Update(int i, const Aabb& target, double ghost_margin) {
@@ -138,18 +171,19 @@ struct Broadphase::Impl {
       need_ghost = box.hi[ax] > per.hi - ghost_margin;
     }
     body.placed = box;
-    Place(body.object.get(), box);
+    Place(body.proxy, box);
     if (need_ghost) {
       if (!body.ghost) {
-        btTransform pose = body.object->getWorldTransform();
-        pose.setOrigin(ToBt(0.5 * (box.lo + box.hi) - period));
-        body.ghost = NewObject(body.shape.get(), i, kGhost, pose);
+        // Created at its place: sweep-and-prune inserts by sorting, so a proxy inserted
+        // elsewhere and moved later would first overlap everything on its way.
+        body.ghost = NewProxy(box.Shifted(-period), i, true);
         ++num_ghosts;
+      } else {
+        Place(body.ghost, box.Shifted(-period));
       }
-      Place(body.ghost.get(), box.Shifted(-period));
     } else if (body.ghost) {
-      world->removeCollisionObject(body.ghost.get());
-      body.ghost.reset();
+      broadphase->destroyProxy(body.ghost, &dispatcher);
+      body.ghost = nullptr;
       --num_ghosts;
     }
   }
@@ -172,26 +206,14 @@ void Broadphase::SyncBodies(const particles::ParticleStore& store) {
     throw InternalError("Broadphase::SyncBodies: clumps were removed without RemoveClumps");
   }
   if (2 * n + 64 > m.capacity) m.Create(2 * n + 64);
+  m.clumps.reserve(n);
   for (int i = static_cast<int>(m.clumps.size()); i < n; ++i) {
+    // Placed at the clump's bounding sphere until the first FindPairs gives its box.
+    const Vec3 r = Vec3::Constant(store.bounding_radius[i]);
     Body body;
-    const int s0 = store.first_sphere[i], s1 = store.first_sphere[i + 1];
-    if (s1 - s0 == 1 && store.sphere_offset[s0].isZero(0.0)) {
-      body.shape = std::make_unique<btSphereShape>(store.sphere_radius[s0]);
-    } else {
-      auto compound = std::make_unique<btCompoundShape>(/*enableDynamicAabbTree=*/false, s1 - s0);
-      for (int s = s0; s < s1; ++s) {
-        body.children.push_back(std::make_unique<btSphereShape>(store.sphere_radius[s]));
-        btTransform local;
-        local.setIdentity();
-        local.setOrigin(ToBt(store.sphere_offset[s]));
-        compound->addChildShape(local, body.children.back().get());
-      }
-      compound->setMargin(0);  // boxes are the exact union of the child spheres
-      body.shape = std::move(compound);
-    }
-    body.object =
-        m.NewObject(body.shape.get(), i, kReal, ToBt(store.position[i], store.orientation[i]));
-    m.clumps.push_back(std::move(body));
+    body.placed = {store.position[i] - r, store.position[i] + r};
+    body.proxy = m.NewProxy(body.placed, i, false);
+    m.clumps.push_back(body);
   }
 }
 
@@ -203,13 +225,13 @@ void Broadphase::RemoveClumps(std::span<const int> map) {
   for (std::size_t i = 0; i < map.size(); ++i) {
     Body& body = m.clumps[i];
     if (map[i] < 0) {
-      if (body.ghost) m.world->removeCollisionObject(body.ghost.get()), --m.num_ghosts;
-      m.world->removeCollisionObject(body.object.get());
+      if (body.ghost) m.broadphase->destroyProxy(body.ghost, &m.dispatcher), --m.num_ghosts;
+      m.broadphase->destroyProxy(body.proxy, &m.dispatcher);
       continue;
     }
-    body.object->setUserIndex(map[i]);
-    if (body.ghost) body.ghost->setUserIndex(map[i]);
-    kept.push_back(std::move(body));
+    body.proxy->m_clientObject = Encode(map[i], false);
+    if (body.ghost) body.ghost->m_clientObject = Encode(map[i], true);
+    kept.push_back(body);
   }
   m.clumps = std::move(kept);
 }
@@ -229,20 +251,18 @@ void Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const int> cha
   btBroadphasePairArray& pairs = m.broadphase->getOverlappingPairCache()->getOverlappingPairArray();
   out.reserve(pairs.size());
   for (int k = 0; k < pairs.size(); ++k) {
-    const auto* oa = static_cast<const btCollisionObject*>(pairs[k].m_pProxy0->m_clientObject);
-    const auto* ob = static_cast<const btCollisionObject*>(pairs[k].m_pProxy1->m_clientObject);
-    auto describe = [&](const btCollisionObject* o, int& body, int& image, Aabb& box) {
-      const Body& b = m.clumps[o->getUserIndex()];
-      const bool ghost = o->getUserIndex3() == kGhost;
-      body = o->getUserIndex();
+    auto describe = [&](const btBroadphaseProxy* proxy, int& body, int& image, Aabb& box) {
+      const bool ghost = DecodeGhost(proxy->m_clientObject);
+      body = DecodeIndex(proxy->m_clientObject);
+      const Body& b = m.clumps[body];
       image = b.image + (ghost ? 1 : 0);
       box = b.placed;
       if (ghost) box.lo[axis] -= length, box.hi[axis] -= length;
     };
     BodyPair p;
     Aabb box_a, box_b;
-    describe(oa, p.a, p.image_a, box_a);
-    describe(ob, p.b, p.image_b, box_b);
+    describe(pairs[k].m_pProxy0, p.a, p.image_a, box_a);
+    describe(pairs[k].m_pProxy1, p.b, p.image_b, box_b);
     // The dynamic tree removes pairs that stopped overlapping only gradually: check exactly.
     if (p.a == p.b || !box_a.Overlaps(box_b)) continue;
     if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
@@ -253,10 +273,19 @@ void Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const int> cha
 double Broadphase::BulletPenetration(const particles::ParticleStore& store, int clump_a,
                                      int clump_b) {
   Impl& m = *impl_;
-  btCollisionObject* a = m.clumps.at(clump_a).object.get();
-  btCollisionObject* b = m.clumps.at(clump_b).object.get();
-  a->setWorldTransform(ToBt(store.position[clump_a], store.orientation[clump_a]));
-  b->setWorldTransform(ToBt(store.position[clump_b], store.orientation[clump_b]));
+  if (clump_a < 0 || clump_b < 0 || clump_a >= static_cast<int>(store.NumClumps()) ||
+      clump_b >= static_cast<int>(store.NumClumps())) {
+    throw InternalError("Broadphase::BulletPenetration: no such clump");
+  }
+  // Collision objects with the clumps' shapes are made for this test only (a standing object
+  // per clump would cost 780 bytes per sphere for nothing else).
+  const ClumpShape shape_a = MakeClumpShape(store, clump_a);
+  const ClumpShape shape_b = MakeClumpShape(store, clump_b);
+  btCollisionObject a, b;
+  a.setCollisionShape(shape_a.shape.get());
+  b.setCollisionShape(shape_b.shape.get());
+  a.setWorldTransform(ToBt(store.position[clump_a], store.orientation[clump_a]));
+  b.setWorldTransform(ToBt(store.position[clump_b], store.orientation[clump_b]));
   struct Deepest : btCollisionWorld::ContactResultCallback {
     double depth = 0;
     btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper*, int, int,
@@ -265,7 +294,7 @@ double Broadphase::BulletPenetration(const particles::ParticleStore& store, int 
       return 0;
     }
   } callback;
-  m.world->contactPairTest(a, b, callback);
+  m.world->contactPairTest(&a, &b, callback);
   return callback.depth;
 }
 

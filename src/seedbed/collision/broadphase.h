@@ -1,10 +1,12 @@
 // The broadphase: Bullet finds the pairs of clumps whose proxy boxes overlap.
 //
-// Every clump is a Bullet collision object with a compound shape of its spheres (a plain sphere
-// shape for single-sphere clumps). Bullet's broadphase (dynamic AABB tree or 32-bit
-// sweep-and-prune, chosen in the options) keeps the overlapping pairs of their proxy boxes;
-// Bullet's narrowphase, manifolds and impulse solver never run. Geometry is not in Bullet: the
-// neighbour list tests the few geometries against the clump boxes directly.
+// Every clump is a proxy in Bullet's broadphase (dynamic AABB tree or 32-bit sweep-and-prune,
+// chosen in the options), which keeps the overlapping pairs of their boxes. Only the boxes are
+// used, so no btCollisionObject or shape stands behind a proxy (they would cost 780 bytes per
+// sphere); BulletPenetration makes collision objects with the clump's compound shape of spheres
+// for its one test. Bullet's narrowphase, manifolds and impulse solver never run in a step.
+// Geometry is not in Bullet: the neighbour list tests the few geometries against the clump
+// boxes directly.
 //
 // Proxy boxes are updated only for the clumps whose box changed (the neighbour list gives them
 // slack, so in a quiet packing almost none change between rebuilds).
@@ -63,10 +65,10 @@ class Broadphase {
   Broadphase(const Broadphase&) = delete;
   Broadphase& operator=(const Broadphase&) = delete;
 
-  // Makes the Bullet objects match the store (creates objects for new clumps; the shapes follow
-  // the clump's spheres). Call after clumps were added.
+  // Makes the Bullet proxies match the store (creates proxies for new clumps). Call after clumps
+  // were added.
   void SyncBodies(const particles::ParticleStore& store);
-  // After ParticleStore::RemoveIf: drops the removed clumps' objects (map[old] = new or -1).
+  // After ParticleStore::RemoveIf: drops the removed clumps' proxies (map[old] = new or -1).
   void RemoveClumps(std::span<const int> map);
 
   // Moves the clumps listed in `changed` to their boxes (unwrapped coordinates, `boxes` indexed
@@ -76,13 +78,14 @@ class Broadphase {
   void FindPairs(std::span<const Aabb> boxes, std::span<const int> changed, double ghost_margin,
                  std::vector<BodyPair>& out);
 
-  // Number of ghost objects after the last FindPairs.
+  // Number of ghost proxies after the last FindPairs.
   int NumGhosts() const;
   const Options& options() const;
 
-  // Bullet's own compound-shape contact test between two clumps (transforms from the store), for
-  // cross-checking the exact sphere narrowphase: the deepest penetration found by Bullet's
-  // generic algorithms, as a positive overlap [m], or 0 when Bullet finds no contact.
+  // Bullet's own compound-shape contact test between two clumps (shapes and transforms from the
+  // store, in collision objects made for the call), for cross-checking the exact sphere
+  // narrowphase: the deepest penetration found by Bullet's generic algorithms, as a positive
+  // overlap [m], or 0 when Bullet finds no contact.
   double BulletPenetration(const particles::ParticleStore& store, int clump_a, int clump_b);
 
  private:

@@ -35,23 +35,30 @@ Aabb GeometryBox(const geometry::Geometry& g) {
   return box;
 }
 
+// Sorts `pairs` and `keys` (built side by side) by key and records the class ranges. Sorted
+// through a permutation, so the extra memory is 4 bytes per pair plus one copy of the larger
+// array, instead of a keyed copy of both.
 template <class Pair>
-struct Keyed {
-  PairKey key;
-  Pair pair;
-};
-
-template <class Pair>
-void SortByKey(std::vector<Keyed<Pair>>& items, std::vector<Pair>& pairs,
-               std::vector<PairKey>& keys, std::vector<ClassRange>& ranges) {
-  std::sort(items.begin(), items.end(), [](const auto& x, const auto& y) { return x.key < y.key; });
-  pairs.resize(items.size());
-  keys.resize(items.size());
+void SortByKey(std::vector<Pair>& pairs, std::vector<PairKey>& keys,
+               std::vector<ClassRange>& ranges) {
+  const std::size_t n = keys.size();
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t x, std::uint32_t y) { return keys[x] < keys[y]; });
+  {
+    std::vector<PairKey> sorted(n);
+    for (std::size_t i = 0; i < n; ++i) sorted[i] = keys[order[i]];
+    keys.swap(sorted);
+  }
+  {
+    std::vector<Pair> sorted(n);
+    for (std::size_t i = 0; i < n; ++i) sorted[i] = pairs[order[i]];
+    pairs.swap(sorted);
+  }
   ranges.clear();
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    pairs[i] = items[i].pair;
-    keys[i] = items[i].key;
-    const auto cls = items[i].key.pair_class;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto cls = keys[i].pair_class;
     if (ranges.empty() || ranges.back().pair_class != cls) {
       ranges.push_back({cls, static_cast<std::int32_t>(i), static_cast<std::int32_t>(i)});
     }
@@ -135,8 +142,8 @@ void NeighborList::Build(const particles::ParticleStore& store,
   broadphase.FindPairs(proxy_boxes_, changed, ghost_margin_, body_pairs_);
 
   // Expand clump pairs into sphere pairs within the skin.
-  std::vector<Keyed<SpherePair>> spheres;
-  spheres.reserve(body_pairs_.size());
+  sphere_pairs_.clear();
+  sphere_keys_.clear();
   for (const BodyPair& bp : body_pairs_) {
     int A = bp.a, B = bp.b;
     int image = bp.image_a - bp.image_b;
@@ -153,11 +160,12 @@ void NeighborList::Build(const particles::ParticleStore& store,
         if ((sq.centre + shift - sp.centre).squaredNorm() >= reach * reach) continue;
         PairKey key{static_cast<std::uint32_t>(cls), SphereKey(store.id[A], store.sphere_local[p]),
                     SphereKey(store.id[B], store.sphere_local[q])};
-        spheres.push_back({key, {p, q, A, B, image}});
+        sphere_keys_.push_back(key);
+        sphere_pairs_.push_back({p, q, A, B, image});
       }
     }
   }
-  SortByKey(spheres, sphere_pairs_, sphere_keys_, sphere_ranges_);
+  SortByKey(sphere_pairs_, sphere_keys_, sphere_ranges_);
 
   sphere_reference_.resize(store.NumSpheres());
   for (std::size_t s = 0; s < store.NumSpheres(); ++s)
@@ -173,7 +181,8 @@ void NeighborList::BuildGeometry(const particles::ParticleStore& store,
   const double skin = options_.skin;
   const int n_clumps = static_cast<int>(store.NumClumps());
   const int axis = period_.x() > 0 ? 0 : period_.y() > 0 ? 1 : period_.z() > 0 ? 2 : -1;
-  std::vector<Keyed<GeometryPair>> geoms;
+  geometry_pairs_.clear();
+  geometry_keys_.clear();
   for (std::size_t g = 0; g < geometries.size(); ++g) {
     const geometry::Geometry& geo = geometries[g];
     Aabb gbox = GeometryBox(geo);
@@ -199,11 +208,12 @@ void NeighborList::BuildGeometry(const particles::ParticleStore& store,
         }
         PairKey key{static_cast<std::uint32_t>(cls), SphereKey(store.id[c], store.sphere_local[p]),
                     GeometryKey(static_cast<std::uint32_t>(g))};
-        geoms.push_back({key, {p, c, static_cast<std::int32_t>(g), image}});
+        geometry_keys_.push_back(key);
+        geometry_pairs_.push_back({p, c, static_cast<std::int32_t>(g), image});
       }
     }
   }
-  SortByKey(geoms, geometry_pairs_, geometry_keys_, geometry_ranges_);
+  SortByKey(geometry_pairs_, geometry_keys_, geometry_ranges_);
   geometry_reference_.resize(geometries.size());
   for (std::size_t g = 0; g < geometries.size(); ++g)
     geometry_reference_[g] = geometries[g].position;
