@@ -148,6 +148,7 @@ CheckpointInfo ReadCheckpointInfo(const std::string& path) {
   info.kind = f.Attribute<std::string>("kind");
   info.config_yaml = f.ReadString("run/config");
   info.seed = static_cast<std::uint64_t>(f.ReadScalar<std::int64_t>("run/seed"));
+  info.dt = f.ReadScalar<double>("run/dt");
   return info;
 }
 

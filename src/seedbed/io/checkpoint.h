@@ -21,6 +21,7 @@ struct CheckpointInfo {
   std::string config_yaml;  // the resolved config of the run
   std::uint64_t seed = 0;
   std::string kind;  // which command wrote it ("run", "bed", "compact", ...)
+  double dt = 0;     // the time step of the run [s] (read only; a checkpoint stores the world's)
 };
 
 void WriteCheckpoint(const std::string& path, const dynamics::World& world,

@@ -244,38 +244,46 @@ BedReport MakeBed(const Config& root, const std::string& out, bool resume) {
   if (!resume || !std::filesystem::exists(output.CheckpointPath())) {
     rain();
     scene->FinishSetup();
+  } else {
+    // The time step was derived from the first batch of clods, which the checkpoint holds now.
+    world.SetTimeStep(io::ReadCheckpointInfo(output.CheckpointPath()).dt);
   }
   RunContext context(*scene, output, sensors, "bed", resume);
+  // When the current batch of rain, or the current settling, began: a resumed run ends it at the
+  // same time as an uninterrupted one.
+  double phase_start = world.time();
   context.save_extra = [&](io::Group& g) {
     g.SetAttribute("phase", phase);
     g.SetAttribute("generated", generated);
     g.SetAttribute("batch", batch);
+    g.SetAttribute("phase_start", phase_start);
   };
   context.RestoreScenario([&](const io::Group& g) {
     phase = g.Attribute<std::int64_t>("phase");
     generated = g.Attribute<std::int64_t>("generated");
     batch = g.Attribute<std::int64_t>("batch");
+    // (Checkpoints of earlier versions lack it: the phase then restarts at the resume.)
+    phase_start = g.HasAttribute("phase_start") ? g.Attribute<double>("phase_start") : world.time();
   });
 
   bool running = true;
-  double settle_start = world.time();
   auto settled = [&](dynamics::World& w) {
     static_cast<void>(w);
     return MaxSpeed(world.store()) < settle.speed;
   };
   while (running && phase != kDone) {
     if (phase == kRain) {
-      running = context.Advance(world.time() + fill.batch_time, StrCat("bed: rain ", batch));
+      running = context.Advance(phase_start + fill.batch_time, StrCat("bed: rain ", batch));
       if (!running) break;
+      phase_start = world.time();
       if (generated < target) {
         rain();
       } else {
         phase = kSettle;
-        settle_start = world.time();
       }
     } else {
       // Settle until nothing moves, checked every check_interval.
-      const double limit = settle_start + settle.max_time;
+      const double limit = phase_start + settle.max_time;
       const auto every =
           std::max<std::int64_t>(1, std::llround(settle.check_interval / world.dt()));
       bool calm = settled(world);
@@ -303,7 +311,7 @@ BedReport MakeBed(const Config& root, const std::string& out, bool resume) {
         world.RemoveClumps([&](int i) { return above[i] != 0; });
         log::Info("bed: trimmed ", removed, " clumps above ", bin.depth, " m");
         phase = kTrimmed;
-        settle_start = world.time();
+        phase_start = world.time();
       } else {
         phase = kDone;
       }

@@ -93,7 +93,7 @@ RunContext::RunContext(Scene& scene, const OutputOptions& output,
   if (resumed_) {
     log::Info("resuming from ", checkpoint);
     io::ReadCheckpoint(checkpoint, world);
-    scene_.FinishSetup();
+    scene_.FinishSetup(/*keep_time_step=*/true);
   }
   recorder_ = std::make_unique<sensors::Recorder>(sensors, world);
   if (resumed_) {

@@ -370,7 +370,7 @@ void Scene::GenerateParticles(const Config& node) {
   }
 }
 
-void Scene::FinishSetup() {
+void Scene::FinishSetup(bool keep_time_step) {
   const auto& store = world_->store();
   const auto& setup = world_->contact_setup();
   const int nm = static_cast<int>(setup.materials.size());
@@ -427,7 +427,9 @@ void Scene::FinishSetup() {
   }
   const double limit = std::min(kMaxRayleighFraction * rep.rayleigh_time,
                                 rep.contact_duration / kMinStepsPerContact);
-  if (requested_dt_ > 0) {
+  if (keep_time_step) {
+    rep.dt = world_->dt();
+  } else if (requested_dt_ > 0) {
     rep.dt = requested_dt_;
     if (rep.dt > limit) {
       Fail(config_.Origin(), ": time_step.dt = ", rep.dt, " s is above the stable limit ", limit,

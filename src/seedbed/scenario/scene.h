@@ -62,8 +62,10 @@ class Scene {
   ~Scene();
 
   // Checks the time step against the particles now in the world (throws Error above the stable
-  // limit) and records the report. Called by FromConfig when it builds the particles.
-  void FinishSetup();
+  // limit) and records the report. Called by FromConfig when it builds the particles. With
+  // keep_time_step (a run resumed from its checkpoint) the world's time step stays what the run
+  // started with, which was checked then (a bed derives it from its first batch of clods).
+  void FinishSetup(bool keep_time_step = false);
 
   dynamics::World& world() { return *world_; }
   const dynamics::World& world() const { return *world_; }

@@ -1,0 +1,94 @@
+// `seedbed bed` stopped with Ctrl-C in the middle of the pluviation and continued with --resume
+// makes the same bed, to the bit, as one uninterrupted run: the clods of the later batches, the
+// settling and the contact history. The time step of a bed is derived from its first batch of
+// clods, so a resumed run must take it from the checkpoint (it once compared the checkpoint's
+// time step with the provisional one of an empty scene and refused to resume).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "seedbed/io/h5.h"
+#include "tests/fixtures/run_seedbed.h"
+#include "tests/fixtures/tiny_compaction.h"
+#include "tests/unit/io/temp_dir.h"
+
+namespace seedbed::scenario {
+namespace {
+
+namespace fs = std::filesystem;
+using io::testing::TempDir;
+using seedbed::testing::RunSeedbed;
+
+struct BedState {
+  std::vector<double> position, velocity, history;
+  std::vector<std::int64_t> id;
+};
+
+BedState Read(const std::string& file) {
+  io::H5File f = io::H5File::OpenRead(file);
+  BedState s;
+  s.position = f.ReadArray<double>("clumps/position").data;
+  s.velocity = f.ReadArray<double>("clumps/velocity").data;
+  s.history = f.ReadArray<double>("history/spheres/values").data;
+  s.id = f.ReadArray<std::int64_t>("clumps/id").data;
+  return s;
+}
+
+TEST(BedResume, CtrlCThenResumeGivesTheBitsOfAnUninterruptedBed) {
+  TempDir dir;
+  const std::string config = dir.File("bed.yaml");
+  seedbed::testing::WriteText(config, seedbed::testing::kTinyCompaction);
+  // A checkpoint every 20 ms of simulated time: the first one shows the bed is in its loop (and
+  // its Ctrl-C handler installed), well before the last of its batches.
+  const std::string every = "output.checkpoint_interval_s=0.02";
+
+  const std::string whole = dir.File("whole.h5");
+  const auto r =
+      RunSeedbed({"bed", config, "--set", every, "--threads", "1", "--out", whole}, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  const std::string out = dir.File("resumed.h5");
+  const std::string checkpoint = dir.File("resumed.run.checkpoint.h5");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string log = dir.File("stopped.txt");
+    ::freopen(log.c_str(), "w", stdout);
+    ::freopen(log.c_str(), "a", stderr);
+    const std::string bin = seedbed::testing::SeedbedBinary();
+    ::execl(bin.c_str(), bin.c_str(), "bed", config.c_str(), "--set", every.c_str(), "--threads",
+            "1", "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  for (int k = 0; k < 1200 && !fs::exists(checkpoint); ++k) ::usleep(20 * 1000);
+  ASSERT_TRUE(fs::exists(checkpoint)) << "no checkpoint within 24 s";
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const std::string stopped = seedbed::testing::ReadText(dir.File("stopped.txt"));
+  ASSERT_TRUE(WIFEXITED(status)) << stopped;
+  ASSERT_EQ(WEXITSTATUS(status), 0) << stopped;
+  ASSERT_FALSE(fs::exists(out)) << "the bed finished before the signal:\n" << stopped;
+  EXPECT_NE(stopped.find("bed: rain"), std::string::npos) << stopped;
+
+  const auto resumed = RunSeedbed(
+      {"bed", config, "--set", every, "--threads", "1", "--out", out, "--resume"}, dir.path());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming from"), std::string::npos) << resumed.err;
+  ASSERT_TRUE(fs::exists(out));
+
+  const BedState a = Read(whole), b = Read(out);
+  ASSERT_GT(a.id.size(), 50u);
+  EXPECT_EQ(a.id, b.id);
+  EXPECT_EQ(a.position, b.position);
+  EXPECT_EQ(a.velocity, b.velocity);
+  EXPECT_EQ(a.history, b.history);
+}
+
+}  // namespace
+}  // namespace seedbed::scenario
