@@ -142,8 +142,13 @@ void NeighborList::Build(const particles::ParticleStore& store,
   broadphase.FindPairs(proxy_boxes_, changed, ghost_margin_, body_pairs_);
 
   // Expand clump pairs into sphere pairs within the skin.
+  // Room for a few more pairs than last time: growing by doubling would hold three times the
+  // list for a moment.
+  const std::size_t room = sphere_pairs_.size() + sphere_pairs_.size() / 8 + 1024;
   sphere_pairs_.clear();
   sphere_keys_.clear();
+  sphere_pairs_.reserve(room);
+  sphere_keys_.reserve(room);
   for (const BodyPair& bp : body_pairs_) {
     int A = bp.a, B = bp.b;
     int image = bp.image_a - bp.image_b;

@@ -895,8 +895,14 @@ Series<T> Series<T>::Create(Group& parent, std::string_view path,
     H5Pset_deflate(dcpl.get(), static_cast<unsigned>(options.gzip_level));
   }
   Handle lcpl = LinkCreateIntermediate();
+  // A chunk of one row (a snapshot frame) is always written whole: no chunk cache (HDF5 would
+  // keep up to 1 MB of every such dataset in memory until the file closes).
+  Handle dapl(H5Pcreate(H5P_DATASET_ACCESS));
+  if (chunk_rows == 1) {
+    H5Pset_chunk_cache(dapl.get(), H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0, H5D_CHUNK_CACHE_W0_DEFAULT);
+  }
   Handle d(H5Dcreate2(parent.id(), abs.c_str(), FileType(NumberTypeOf<T>()), space.get(),
-                      lcpl.get(), dcpl.get(), H5P_DEFAULT));
+                      lcpl.get(), dcpl.get(), dapl.get()));
   if (!d.valid()) FailAt(file, abs, "cannot create series");
   return Series(Dataset(std::move(d), file, abs), row_shape, 0);
 }
