@@ -44,6 +44,9 @@ endif()
 if(SEEDBED_NATIVE)
   add_compile_options(-march=native)
 endif()
+# sqrt as one instruction, without the call that sets errno for a negative argument (the contact
+# kernels take several roots per contact; nothing reads errno). The results do not change.
+add_compile_options(-fno-math-errno)
 
 include(SeedbedModels)
 
