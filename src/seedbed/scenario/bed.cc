@@ -324,6 +324,7 @@ BedReport MakeBed(const Config& root, const std::string& out, bool resume) {
   context.Finish(phase == kDone);
   if (phase != kDone) {
     log::Info("bed: stopped; resume with --resume");
+    report.stopped = true;
     return report;
   }
   // The bed file: a checkpoint of the settled packing with the report.

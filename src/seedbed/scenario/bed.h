@@ -40,6 +40,7 @@ struct BedReport {
   double solid_fraction = 0;  // solid volume / (length x width x surface height)
   double simulated_s = 0;
   bool settled = false;
+  bool stopped = false;  // interrupted (Ctrl-C): only the checkpoint was written, not the bed
   SurfaceMap map;
   std::string Describe() const;
 };

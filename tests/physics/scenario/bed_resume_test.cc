@@ -75,6 +75,9 @@ TEST(BedResume, CtrlCThenResumeGivesTheBitsOfAnUninterruptedBed) {
   ASSERT_EQ(WEXITSTATUS(status), 0) << stopped;
   ASSERT_FALSE(fs::exists(out)) << "the bed finished before the signal:\n" << stopped;
   EXPECT_NE(stopped.find("bed: rain"), std::string::npos) << stopped;
+  EXPECT_NE(stopped.find("resume with --resume"), std::string::npos) << stopped;
+  EXPECT_EQ(stopped.find("output: "), std::string::npos) << "a stopped bed names no output\n"
+                                                         << stopped;
 
   const auto resumed = RunSeedbed(
       {"bed", config, "--set", every, "--threads", "1", "--out", out, "--resume"}, dir.path());
