@@ -23,4 +23,6 @@ contact:
       friction: 0.33
       rolling_friction: 0.15
 roller: {exit_gap_m: 0.05}
-probes: {count: 9, depth_m: 0.025}  # the compacted layer is about 40 mm thick
+# Four probes, 61 mm (5 diameters) apart or more: closer synchronous probes raise SC
+# (docs/convergence.md). They stop 25 mm down, inside the compacted layer of about 40 mm.
+probes: {count: 4, depth_m: 0.025}

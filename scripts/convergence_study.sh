@@ -1,9 +1,13 @@
 #!/usr/bin/env bash
-# The convergence study of docs/convergence.md: the default slice (configs/slice.yaml) against a
-# wider, a longer and a deeper slice, a smaller time step and another random bed, each at
-# v = 1.0 m/s and h = 40 and 100 mm. Writes out/convergence/ and prints the table.
+# The convergence study of docs/convergence.md, at v = 1.0 m/s and h = 40 (and 100) mm: the
+# default slice (configs/slice.yaml: 0.8 x 0.07 x 0.3 m, 7 probes) against a shallower one and,
+# at that shallower depth (0.2 m), a wider, a longer slice, a smaller time step and another
+# random bed; and the same slices with the paper's 19 probes, which stand too close together in
+# a slice. Writes out/convergence/ and prints the table.
 #   scripts/convergence_study.sh [--threads N]
-# Environment: DEPTHS (default "40 100"), SEEDBED (the binary, default build/bin/seedbed).
+# Environment: DEPTHS (default "40 100"), VARIANTS (default: all, cheapest first), SEEDBED (the
+# binary, default build/bin/seedbed). Finished passes are skipped; an interrupted bed resumes
+# from its checkpoint.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 threads=${2:-0}
@@ -11,22 +15,35 @@ seedbed=${SEEDBED:-build/bin/seedbed}
 depths=${DEPTHS:-40 100}
 out=out/convergence
 mkdir -p "$out"
+p19="--set probes.count=19"
+shallow="--set bed.depth_m=0.2"
 declare -A variants=(
   [base]=""
-  [dt2]="--set time_step.steps_per_contact=40"
-  [seed2]="--set seed=2"
-  [wide]="--set bed.width_m=0.105"
-  [long]="--set bed.length_m=1.2"
-  [deep]="--set bed.depth_m=0.3"
+  [shallow]="$shallow"
+  [shallow_wide2]="$shallow --set bed.width_m=0.14"
+  [shallow_long]="$shallow --set bed.length_m=1.2"
+  [base_p19]="$p19"
+  [shallow_p19]="$shallow $p19"
+  [shallow_dt2_p19]="$shallow $p19 --set time_step.steps_per_contact=40"
+  [shallow_seed2_p19]="$shallow $p19 --set seed=2"
+  [shallow_wide_p19]="$shallow $p19 --set bed.width_m=0.105"
+  [shallow_wide2_p19]="$shallow $p19 --set bed.width_m=0.14"
 )
+# The bed of each variant (the probes and the time step of a pass do not change the bed).
+declare -A bed_of=([base_p19]=base [shallow_p19]=shallow [shallow_dt2_p19]=shallow
+                   [shallow_seed2_p19]=shallow_seed2 [shallow_wide_p19]=shallow_wide
+                   [shallow_wide2_p19]=shallow_wide2)
 done_pass() {
   [[ -f "$1" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$1','r') else 1)"
 }
-# Cheapest first: the time step reuses the base bed.
-for name in base dt2 seed2 wide long deep; do
-  bed="$out/$name.bed.h5"
-  [[ $name == dt2 ]] && bed="$out/base.bed.h5"
-  [[ -f "$bed" ]] || $seedbed bed configs/slice.yaml ${variants[$name]} --threads "$threads" --out "$bed"
+all="shallow shallow_p19 shallow_dt2_p19 base base_p19 shallow_seed2_p19 shallow_wide_p19"
+all="$all shallow_wide2 shallow_wide2_p19 shallow_long"
+for name in ${VARIANTS:-$all}; do
+  bed="$out/${bed_of[$name]:-$name}.bed.h5"
+  resume=""
+  [[ -f "${bed%.h5}.run.checkpoint.h5" ]] && resume="--resume"
+  [[ -f "$bed" ]] || $seedbed bed configs/slice.yaml ${variants[$name]} --threads "$threads" \
+    --out "$bed" $resume
   for depth in $depths; do
     pass="$out/$name.h$depth.h5"
     done_pass "$pass" && continue

@@ -1,13 +1,22 @@
 #!/usr/bin/python3
 """Table of the convergence study (scripts/convergence_study.sh): Fn0 and SC of every variant
-and their change against the base slice, with the probes' standard error of SC."""
+and their change against the base slice with the same number of probes, with the probes'
+standard error of SC."""
 import math
 import sys
 
 import h5py
 
 out = sys.argv[1] if len(sys.argv) > 1 else "out/convergence"
-names = ["base", "wide", "long", "deep", "dt2", "seed2"]
+names = ["base", "shallow", "shallow_wide2", "shallow_long", "base_p19", "shallow_p19",
+         "shallow_wide_p19", "shallow_wide2_p19", "shallow_dt2_p19", "shallow_seed2_p19"]
+# Each variant against the default slice with the same probes, or, for the variants of the
+# 0.2 m deep slice, against that slice.
+def reference(name):
+    probes = "_p19" if name.endswith("_p19") else ""
+    if name.startswith("shallow") and name not in ("shallow", "shallow_p19"):
+        return "shallow" + probes
+    return "base" + probes
 rows = {}
 for name in names:
     for depth in (40, 100):
@@ -16,21 +25,24 @@ for name in names:
                 a = f["compaction"].attrs
                 s = f["summary"].attrs
                 sc = f["compaction/probes/SC"][()]
-                rows[(name, depth)] = dict(Fn0=a["Fn0_N"], SC=a["SC_kPa"],
+                rows[(name, depth)] = dict(Fn0=a["Fn0_N"], SC=a["SC_kPa"], probes=len(sc),
                                            SC_se=sc.std(ddof=1) / math.sqrt(len(sc)),
                                            spheres=int(a["spheres"]), wall=s["wall_s"],
                                            steps=int(s["steps"]))
         except (OSError, KeyError):
             pass
-print("| variant | h (mm) | spheres | Fn0 (N) | change | SC (kPa) | change | SC std. error | wall (s) |")
-print("|---|---|---|---|---|---|---|---|---|")
+print("| variant | h (mm) | probes | spheres | Fn0 (N) | change | SC (kPa) | change | "
+      "SC std. error | wall (s) |")
+print("|---|---|---|---|---|---|---|---|---|---|")
 for name in names:
+    base = reference(name)
     for depth in (40, 100):
         r = rows.get((name, depth))
-        b = rows.get(("base", depth))
+        b = rows.get((base, depth))
         if not r:
             continue
-        dF = "" if name == "base" or not b else f"{100 * (r['Fn0'] / b['Fn0'] - 1):+.1f} %"
-        dS = "" if name == "base" or not b else f"{100 * (r['SC'] / b['SC'] - 1):+.1f} %"
-        print(f"| {name} | {depth} | {r['spheres']} | {r['Fn0']:.0f} | {dF} | {r['SC']:.0f} | {dS} | "
-              f"{r['SC_se']:.0f} | {r['wall']:.0f} |")
+        same = name == base or not b
+        dF = "" if same else f"{100 * (r['Fn0'] / b['Fn0'] - 1):+.1f} %"
+        dS = "" if same else f"{100 * (r['SC'] / b['SC'] - 1):+.1f} %"
+        print(f"| {name} | {depth} | {r['probes']} | {r['spheres']} | {r['Fn0']:.0f} | {dF} | "
+              f"{r['SC']:.0f} | {dS} | {r['SC_se']:.0f} | {r['wall']:.0f} |")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "seedbed/core/log.h"
@@ -17,6 +18,24 @@ namespace {
 constexpr const char* kRoller = "roller";
 
 std::string ProbeName(int i) { return StrCat("probe/", i < 10 ? "0" : "", i); }
+
+}  // namespace
+
+double NearestProbeSpacing(const std::vector<double>& x, const std::vector<double>& y,
+                           double period) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (period > 0) nearest = std::min(nearest, period);  // the probe's own image
+    for (std::size_t j = i + 1; j < x.size(); ++j) {
+      double dy = std::abs(y[i] - y[j]);
+      if (period > 0) dy = std::min(dy, period - dy);
+      nearest = std::min(nearest, std::hypot(x[i] - x[j], dy));
+    }
+  }
+  return nearest;
+}
+
+namespace {
 
 // The first key (dotted path) at which two YAML trees differ, or "" if they are equal.
 std::string FirstDifference(const YAML::Node& a, const YAML::Node& b, const std::string& path) {
@@ -296,6 +315,18 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
         result.probe_x_m.push_back(x);
         result.probe_y_m.push_back(y);
         result.probe_surface_m.push_back(SurfaceHeightAt(world.store(), x, y, so));
+      }
+      // Synchronous probes closer than a few diameters (periodic images across the slice
+      // included) compress the same soil and measure a higher SC (docs/convergence.md).
+      const double spacing =
+          NearestProbeSpacing(result.probe_x_m, result.probe_y_m, bin.periodic ? bin.width : 0.0);
+      if (spacing < kMinProbeSpacingDiameters * opt.probes.diameter) {
+        log::Warning("compact: the probes are only ", spacing * 1e3, " mm (",
+                     spacing / opt.probes.diameter,
+                     " diameters) apart, periodic images included; probes closer than ",
+                     kMinProbeSpacingDiameters,
+                     " diameters raise SC: use fewer probes (probes.count) or a wider or longer "
+                     "bed (docs/convergence.md)");
       }
       t_probe = world.time();
       const double travel = opt.probes.clearance + opt.probes.depth;

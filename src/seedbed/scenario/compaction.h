@@ -116,6 +116,16 @@ struct CompactionResult {
 CompactionResult RunCompaction(const Config& root, const std::string& bed_path, double speed_mps,
                                double depth_mm, const std::string& out, bool resume);
 
+// The smallest distance in the horizontal plane between two probes at (x, y), or between a
+// probe and a periodic image of any probe when period > 0 (the slice width). `compact` warns
+// when it is below kMinProbeSpacingDiameters probe diameters: synchronous probes closer than
+// that compress the same soil and measure a higher SC. On the default slice at h = 40 mm,
+// probes 2.75 diameters apart measured twice the SC of probes 4.8 diameters apart, and 4.8 and
+// 6.9 diameters gave the same SC within 2 % (docs/convergence.md).
+inline constexpr double kMinProbeSpacingDiameters = 4.5;
+double NearestProbeSpacing(const std::vector<double>& x, const std::vector<double>& y,
+                           double period);
+
 void WriteCompactionResult(io::Group& group, const CompactionResult& result);
 CompactionResult ReadCompactionResult(const io::Group& group);
 
