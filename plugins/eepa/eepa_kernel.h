@@ -88,8 +88,12 @@ inline constexpr int kEepaHistorySize = 3;
 
 // k1 = (4/3) E* R*^(2-n) [N/m^n].
 template <class T>
+T EepaK1OfPower(const EepaParams<T>& p, const T& r_pow) {  // r_pow = R*^(2-n)
+  return T(4.0 / 3.0) * p.youngs_eff * r_pow;
+}
+template <class T>
 T EepaK1(const EepaParams<T>& p, const T& r_eff) {
-  return T(4.0 / 3.0) * p.youngs_eff * Pow(r_eff, p.two_minus_n);
+  return EepaK1OfPower(p, Pow(r_eff, p.two_minus_n));
 }
 
 // a^2 for the circle in which spheres of radii ra, rb overlapping by d intersect; rb = 0 means a

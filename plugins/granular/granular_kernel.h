@@ -139,7 +139,7 @@ ContactOutput<T> EvaluateGranular(const GranularParams<T>& p, const State& c, T*
     EepaHistory<T> h{history[0], history[1], history[2]};
     T delta_n;
     if (p.eepa.n.halves == 3) {  // n = 3/2, the paper's value: k1 = (4/3) E* sqrt(R*)
-      k1 = T(4.0 / 3.0) * p.eepa.youngs_eff * sqrt_r;
+      k1 = EepaK1OfPower(p.eepa, sqrt_r);
       delta_n1 = sqrt_d;
       delta_n = delta * sqrt_d;
     } else {

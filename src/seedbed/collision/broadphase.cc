@@ -206,7 +206,6 @@ void Broadphase::SyncBodies(const particles::ParticleStore& store) {
     throw InternalError("Broadphase::SyncBodies: clumps were removed without RemoveClumps");
   }
   if (2 * n + 64 > m.capacity) m.Create(2 * n + 64);
-  m.clumps.reserve(n);
   for (int i = static_cast<int>(m.clumps.size()); i < n; ++i) {
     // Placed at the clump's bounding sphere until the first FindPairs gives its box.
     const Vec3 r = Vec3::Constant(store.bounding_radius[i]);
