@@ -22,6 +22,10 @@ declare -A variants=(
   [shallow]="$shallow"
   [shallow_wide2]="$shallow --set bed.width_m=0.14"
   [shallow_long]="$shallow --set bed.length_m=1.2"
+  [base_dt2]="--set time_step.steps_per_contact=40"
+  [base_dt_rayleigh]="--set time_step.steps_per_contact=10"
+  [base_seed2]="--set seed=2"
+  [deep]="--set bed.depth_m=0.4"
   [base_p19]="$p19"
   [shallow_p19]="$shallow $p19"
   [shallow_dt2_p19]="$shallow $p19 --set time_step.steps_per_contact=40"
@@ -30,14 +34,15 @@ declare -A variants=(
   [shallow_wide2_p19]="$shallow $p19 --set bed.width_m=0.14"
 )
 # The bed of each variant (the probes and the time step of a pass do not change the bed).
-declare -A bed_of=([base_p19]=base [shallow_p19]=shallow [shallow_dt2_p19]=shallow
+declare -A bed_of=([base_p19]=base [base_dt2]=base [base_dt_rayleigh]=base [shallow_p19]=shallow [shallow_dt2_p19]=shallow
                    [shallow_seed2_p19]=shallow_seed2 [shallow_wide_p19]=shallow_wide
                    [shallow_wide2_p19]=shallow_wide2)
 done_pass() {
   [[ -f "$1" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$1','r') else 1)"
 }
 all="shallow shallow_p19 shallow_dt2_p19 base base_p19 shallow_seed2_p19 shallow_wide_p19"
-all="$all shallow_wide2 shallow_wide2_p19 shallow_long"
+all="$all shallow_wide2 shallow_wide2_p19 shallow_long base_dt2 base_dt_rayleigh"
+all="$all deep base_seed2"
 for name in ${VARIANTS:-$all}; do
   bed="$out/${bed_of[$name]:-$name}.bed.h5"
   resume=""

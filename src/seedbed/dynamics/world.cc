@@ -104,6 +104,13 @@ void World::SetTimeStep(double dt) {
   options_.dt = dt;
 }
 
+void World::ChangeTimeStep(double dt) {
+  if (!(dt > 0) || !std::isfinite(dt)) Fail("time step = ", dt, " s: must be > 0");
+  const double t = time();
+  options_.dt = dt;
+  start_time_ = t - static_cast<double>(step_) * dt;
+}
+
 void World::RestoreClock(double start_time, std::int64_t step) {
   start_time_ = start_time;
   step_ = step;
@@ -225,6 +232,29 @@ void World::Run(std::int64_t steps, const std::function<void(World&)>& after_ste
     Step();
     if (after_step) after_step(*this);
   }
+}
+
+std::vector<char> World::RestingContacts() const {
+  std::vector<char> touching(store_.NumClumps(), 0);
+  const auto& pairs = list_.sphere_pairs();
+  if (sphere_forces_.force.size() == pairs.size()) {
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      if (sphere_forces_.force[k].squaredNorm() > 0) {
+        touching[pairs[k].clump_a] = touching[pairs[k].clump_b] = 1;
+      }
+    }
+  }
+  const auto& gpairs = list_.geometry_pairs();
+  if (geometry_forces_.force.size() == gpairs.size()) {
+    for (std::size_t k = 0; k < gpairs.size(); ++k) {
+      const geometry::Geometry& g = geometries_[gpairs[k].geometry];
+      if (geometry_forces_.force[k].squaredNorm() > 0 && g.velocity.squaredNorm() == 0 &&
+          g.motion.spin.squaredNorm() == 0) {
+        touching[gpairs[k].clump] = 1;
+      }
+    }
+  }
+  return touching;
 }
 
 Energies World::ComputeEnergies() const {

@@ -90,6 +90,10 @@ class World {
 
   // Sets the time step; only before the first step (InternalError after it).
   void SetTimeStep(double dt);
+  // A new time step from the next step on, in the middle of a run: the clock is rebased so that
+  // time() is continuous and step() keeps counting. The integrator needs only (x, v, L), and the
+  // contact history is stored per contact in lengths, not in steps, so nothing else changes.
+  void ChangeTimeStep(double dt);
 
   void Step();
   // `steps` steps, calling after_step (if given) after each.
@@ -107,6 +111,9 @@ class World {
   const std::vector<geometry::Geometry>& geometries() const { return geometries_; }
 
   Energies ComputeEnergies() const;
+  // 1 for each clump that touched another clump or a resting geometry (no velocity, no spin) in
+  // the last step, 0 for one in the air or carried only by moving geometry.
+  std::vector<char> RestingContacts() const;
   const StageTimes& stage_times() const { return times_; }
   void ResetStageTimes() { times_ = StageTimes{}; }
   const contact::ForcePassStats& last_stats() const { return stats_; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <numeric>
 
@@ -146,6 +147,8 @@ CompactionOptions CompactionOptions::FromConfig(const Config& root) {
   o.probes.clearance = p.NonNegative("clearance_m", o.probes.clearance);
   o.probes.material = p.Get<std::string>("material", o.probes.material);
   o.probes.settle = p.NonNegative("settle_s", o.probes.settle);
+  o.probes.own_time_step =
+      p.OneOf("time_step", "probe_speed", {"probe_speed", "pass"}) == "probe_speed";
   Config w = root.ChildOrEmpty("window");
   o.window.onset_fraction = w.InRange("onset_fraction", o.window.onset_fraction, 0.0, 0.9);
   o.window.smooth_s = w.NonNegative("smooth_s", o.window.smooth_s);
@@ -261,16 +264,24 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
   auto save = [&](io::Group& g) {
     g.SetAttribute("phase", static_cast<std::int64_t>(phase));
     g.SetAttribute("t_probe", t_probe);
+    g.SetAttribute("probe_dt", result.probe_dt_s);
+    g.SetAttribute("probe_reference_speed", result.probe_reference_speed_mps);
     g.WriteVector("probe_x", result.probe_x_m);
     g.WriteVector("probe_y", result.probe_y_m);
     g.WriteVector("probe_surface", result.probe_surface_m);
   };
 
+  // A checkpoint of the probe phase holds that phase's time step; the run continues with it.
+  if (resume && std::filesystem::exists(output.CheckpointPath())) {
+    world.SetTimeStep(io::ReadCheckpointInfo(output.CheckpointPath()).dt);
+  }
   RunContext context(*scene, output, sensors, "compact", resume);
   context.save_extra = save;
   context.RestoreScenario([&](const io::Group& g) {
     phase = g.Attribute<std::int64_t>("phase");
     t_probe = g.Attribute<double>("t_probe");
+    result.probe_dt_s = g.Attribute<double>("probe_dt");
+    result.probe_reference_speed_mps = g.Attribute<double>("probe_reference_speed");
     result.probe_x_m = g.ReadVector<double>("probe_x");
     result.probe_y_m = g.ReadVector<double>("probe_y");
     result.probe_surface_m = g.ReadVector<double>("probe_surface");
@@ -308,7 +319,11 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
         log::Warning("compact: the steady track is only ", (x_b - x_a) * 1e3, " mm long for ",
                      opt.probes.count, " probes; they will be close together");
       }
+      // The surface under a probe is that of the soil: clods still in the air (thrown by the
+      // spinning roller) or carried only by the roller are left out; one over a probe once
+      // set its start 0.17 m high, and the stroke never reached the soil.
       SurfaceOptions so = bed.surface;
+      so.include_clump = world.RestingContacts();
       for (int i = 0; i < opt.probes.count; ++i) {
         const double x = x_a + (i + 0.5) * (x_b - x_a) / opt.probes.count;
         const double y = bin.width * (i % 2 == 0 ? 0.25 : 0.75);
@@ -327,6 +342,17 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
                      kMinProbeSpacingDiameters,
                      " diameters raise SC: use fewer probes (probes.count) or a wider or longer "
                      "bed (docs/convergence.md)");
+      }
+      // The probe phase takes the time step of its own fastest motion (compaction.h).
+      result.probe_dt_s = world.dt();
+      if (opt.probes.own_time_step) {
+        double v_max = 0;
+        for (const Vec3& v : world.store().velocity) v_max = std::max(v_max, v.norm());
+        const TimeStepReport ts = scene->ChangeReferenceSpeed(opt.probes.speed, v_max);
+        result.probe_reference_speed_mps = opt.probes.speed;
+        result.probe_dt_s = ts.dt;
+        log::Info("compact: probe phase time step: ", ts.Describe(), "; fastest clump ", v_max,
+                  " m/s");
       }
       t_probe = world.time();
       const double travel = opt.probes.clearance + opt.probes.depth;
@@ -427,6 +453,8 @@ void WriteCompactionResult(io::Group& g, const CompactionResult& r) {
   g.SetAttribute("SC_kPa", r.SC_kPa);
   g.SetAttribute("SC_mean_kPa", r.SC_mean_kPa);
   g.SetAttribute("SC_std_kPa", r.SC_std_kPa);
+  g.SetAttribute("probe_dt_s", r.probe_dt_s);
+  g.SetAttribute("probe_reference_speed_mps", r.probe_reference_speed_mps);
   g.SetAttribute("clumps", static_cast<std::int64_t>(r.clumps));
   g.SetAttribute("spheres", static_cast<std::int64_t>(r.spheres));
   g.SetAttribute("steps", r.steps);
@@ -471,6 +499,10 @@ CompactionResult ReadCompactionResult(const io::Group& g) {
   r.SC_kPa = g.Attribute<double>("SC_kPa");
   r.SC_mean_kPa = g.Attribute<double>("SC_mean_kPa");
   r.SC_std_kPa = g.Attribute<double>("SC_std_kPa");
+  if (g.HasAttribute("probe_dt_s")) {  // absent in files written before the probe-phase step
+    r.probe_dt_s = g.Attribute<double>("probe_dt_s");
+    r.probe_reference_speed_mps = g.Attribute<double>("probe_reference_speed_mps");
+  }
   r.clumps = static_cast<int>(g.Attribute<std::int64_t>("clumps"));
   r.spheres = static_cast<int>(g.Attribute<std::int64_t>("spheres"));
   r.steps = g.Attribute<std::int64_t>("steps");

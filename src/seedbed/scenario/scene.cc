@@ -370,7 +370,7 @@ void Scene::GenerateParticles(const Config& node) {
   }
 }
 
-void Scene::FinishSetup(bool keep_time_step) {
+TimeStepReport Scene::TimeStepLimits(double reference_speed) const {
   const auto& store = world_->store();
   const auto& setup = world_->contact_setup();
   const int nm = static_cast<int>(setup.materials.size());
@@ -384,7 +384,8 @@ void Scene::FinishSetup(bool keep_time_step) {
     m_min[m] = std::min(m_min[m], store.mass[c]);
   }
   TimeStepReport rep;
-  rep.reference_speed = reference_speed_;
+  rep.dt = world_->dt();
+  rep.reference_speed = reference_speed;
   rep.rayleigh_time = std::numeric_limits<double>::infinity();
   rep.contact_duration = std::numeric_limits<double>::infinity();
   std::vector<char> geometry_material(nm, 0);
@@ -407,7 +408,7 @@ void Scene::FinishSetup(bool keep_time_step) {
       }
       const auto* model = setup.models[cls];
       auto check = [&](double r_eff, double m_eff) {
-        const double tc = model->ContactDuration(r_eff, m_eff, reference_speed_);
+        const double tc = model->ContactDuration(r_eff, m_eff, reference_speed);
         if (tc < rep.contact_duration) {
           rep.contact_duration = tc;
           rep.contact_pair = setup.class_names[cls];
@@ -419,9 +420,19 @@ void Scene::FinishSetup(bool keep_time_step) {
       if (geometry_material[b]) check(r_min[a], m_min[a]);
     }
   }
+  return rep;
+}
+
+double Scene::RuleTimeStep(const TimeStepReport& limits) const {
+  if (requested_dt_ > 0) return requested_dt_;
+  return std::min(rayleigh_fraction_ * limits.rayleigh_time,
+                  limits.contact_duration / steps_per_contact_);
+}
+
+void Scene::FinishSetup(bool keep_time_step) {
+  TimeStepReport rep = TimeStepLimits(reference_speed_);
   if (!std::isfinite(rep.rayleigh_time)) {
     // No particles yet: nothing to check.
-    rep.dt = world_->dt();
     time_step_ = rep;
     return;
   }
@@ -429,22 +440,33 @@ void Scene::FinishSetup(bool keep_time_step) {
                                 rep.contact_duration / kMinStepsPerContact);
   if (keep_time_step) {
     rep.dt = world_->dt();
-  } else if (requested_dt_ > 0) {
-    rep.dt = requested_dt_;
-    if (rep.dt > limit) {
+  } else {
+    rep.dt = RuleTimeStep(rep);
+    if (requested_dt_ > 0 && rep.dt > limit) {
       Fail(config_.Origin(), ": time_step.dt = ", rep.dt, " s is above the stable limit ", limit,
            " s (the smaller of the Rayleigh time ", rep.rayleigh_time,
            " s of the smallest sphere, r = ", rep.rayleigh_radius * 1e3, " mm of '",
            rep.rayleigh_material, "', and 1/", kMinStepsPerContact, " of the contact time ",
            rep.contact_duration, " s of ", rep.contact_pair, ")");
     }
-  } else {
-    rep.dt =
-        std::min(rayleigh_fraction_ * rep.rayleigh_time, rep.contact_duration / steps_per_contact_);
   }
   if (rep.dt != world_->dt()) world_->SetTimeStep(rep.dt);  // equal after a restart
   time_step_ = rep;
   log::Info("time step: ", rep.Describe());
+}
+
+TimeStepReport Scene::ChangeReferenceSpeed(double reference_speed, double fastest_speed) {
+  TimeStepReport rep = TimeStepLimits(reference_speed);
+  if (!std::isfinite(rep.rayleigh_time)) return time_step_;
+  rep.dt = RuleTimeStep(rep);
+  if (fastest_speed > reference_speed) {
+    const TimeStepReport fast = TimeStepLimits(fastest_speed);
+    rep.dt = std::min(rep.dt, fast.contact_duration / kMinStepsPerContact);
+  }
+  rep.dt = std::min(rep.dt, kMaxRayleighFraction * rep.rayleigh_time);
+  if (rep.dt != world_->dt()) world_->ChangeTimeStep(rep.dt);
+  time_step_ = rep;
+  return rep;
 }
 
 }  // namespace seedbed::scenario

@@ -67,6 +67,13 @@ class Scene {
   // started with, which was checked then (a bed derives it from its first batch of clods).
   void FinishSetup(bool keep_time_step = false);
 
+  // The time step rule (time_step.rayleigh_fraction and steps_per_contact, or the fixed
+  // time_step.dt) re-applied for a phase of the run whose contacts of interest are at
+  // `reference_speed` [m/s] instead of time_step.reference_speed_mps, and kept within the stable
+  // limit (kMinStepsPerContact steps per contact) at `fastest_speed`, the fastest clump's: the
+  // world continues with the new step (World::ChangeTimeStep). Returns the new step's report.
+  TimeStepReport ChangeReferenceSpeed(double reference_speed, double fastest_speed);
+
   dynamics::World& world() { return *world_; }
   const dynamics::World& world() const { return *world_; }
   const contact::InteractionTable& table() const { return *table_; }
@@ -91,6 +98,10 @@ class Scene {
   void ReadParticles(const Config& node);
   void ImportParticles(const Config& node);
   void GenerateParticles(const Config& node);
+  // The Rayleigh time and the shortest contact time at `reference_speed` over the particles and
+  // geometry now in the world (dt: the world's current step).
+  TimeStepReport TimeStepLimits(double reference_speed) const;
+  double RuleTimeStep(const TimeStepReport& limits) const;
 
   Config config_ = Config::Empty();
   std::uint64_t seed_ = 1;

@@ -16,7 +16,12 @@ class ColumnIndex {
  public:
   ColumnIndex(const particles::ParticleStore& store, double cell, const SurfaceOptions& o)
       : store_(store), cell_(cell), options_(o) {
+    const bool all = o.include_clump.empty();
+    if (!all && o.include_clump.size() != store.NumClumps()) {
+      throw InternalError("surface: include_clump does not have one entry per clump");
+    }
     for (std::size_t s = 0; s < store.NumSpheres(); ++s) {
+      if (!all && !o.include_clump[store.sphere_clump[s]]) continue;
       const Vec3& c = store.sphere_world[s].centre;
       buckets_[Key(Cell(c.x()), Cell(Wrap(c.y())))].push_back(static_cast<int>(s));
     }

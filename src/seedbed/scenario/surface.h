@@ -32,6 +32,9 @@ struct SurfaceOptions {
   double floor = 0;            // height returned where no sphere is in reach [m]
   int periodic_axis = -1;      // 1 for y periodic
   double period = 0;           // [m]
+  // If not empty, one entry per clump: only the clumps with a nonzero entry make the surface
+  // (World::RestingContacts leaves out clods in the air).
+  std::vector<char> include_clump;
 };
 
 // Surface height at each grid point over [x_lo, x_hi] x [y_lo, y_hi].

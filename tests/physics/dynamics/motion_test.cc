@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "seedbed/core/error.h"
 #include "seedbed/dynamics/integrator.h"
 #include "tests/fixtures/world_fixtures.h"
 
@@ -36,6 +37,38 @@ TEST(FreeFall, MatchesTheDiscreteAndTheContinuousSolution) {
   const double z_exact = 5 + t + 0.5 * g * t * t;
   EXPECT_NEAR(world.store().position[0].z(), z_exact, std::abs(g) * dt * t / 2 * 1.0001);
   EXPECT_DOUBLE_EQ(world.time(), t);
+}
+
+TEST(FreeFall, ChangingTheTimeStepMidRunKeepsTheClockAndTheDiscreteSolution) {
+  // World::ChangeTimeStep (the probe phase of `compact` runs on its own step): time() goes on
+  // from where it was, step() keeps counting, and the state continues the symplectic Euler
+  // solution of the first step with the second.
+  SpringDashpot model;
+  const double dt1 = 1e-4, dt2 = 2.5e-4;
+  dynamics::World world(BoxOptions(dt1, Vec3::Constant(-10), Vec3::Constant(10)),
+                        SingleMaterialSetup(&model));
+  particles::ClumpSpec s = SphereSpec(Vec3(0, 0, 5), 0.005);
+  s.velocity = Vec3(0.3, 0, 1.0);
+  world.AddClump(s);
+  const int n1 = 3000, n2 = 2000;
+  world.Run(n1);
+  const double t1 = world.time();
+  EXPECT_THROW(world.SetTimeStep(dt2), InternalError) << "SetTimeStep is for before the start";
+  world.ChangeTimeStep(dt2);
+  EXPECT_EQ(world.dt(), dt2);
+  EXPECT_NEAR(world.time(), t1, 1e-15);
+  EXPECT_EQ(world.step(), n1);
+  world.Run(n2);
+  EXPECT_EQ(world.step(), n1 + n2);
+  EXPECT_NEAR(world.time(), n1 * dt1 + n2 * dt2, 1e-14);
+  const double g = -9.81;
+  const double v1 = 1.0 + n1 * g * dt1;
+  const double z1 = 5 + n1 * 1.0 * dt1 + g * dt1 * dt1 * n1 * (n1 + 1) / 2.0;
+  const double z2 = z1 + n2 * v1 * dt2 + g * dt2 * dt2 * n2 * (n2 + 1) / 2.0;
+  EXPECT_NEAR(world.store().position[0].z(), z2, 1e-12);
+  EXPECT_NEAR(world.store().velocity[0].z(), v1 + n2 * g * dt2, 1e-12);
+  EXPECT_NEAR(world.store().position[0].x(), 0.3 * (n1 * dt1 + n2 * dt2), 1e-12);
+  EXPECT_THROW(world.ChangeTimeStep(0.0), Error);
 }
 
 TEST(AsymmetricTop, ConservesAngularMomentumAndEnergy) {
@@ -109,6 +142,16 @@ TEST(RestingClump, ContactForceEqualsWeight) {
   EXPECT_NEAR(w.force.z(), -2e-3 * 9.81, 1e-6 * 2e-3 * 9.81);
   EXPECT_NEAR(w.force.x(), 0, 1e-9);
   EXPECT_EQ(w.contacts, 3);
+  EXPECT_LT(world.store().velocity[0].norm(), 1e-7);
+
+  // A larger step from here on leaves the resting clump at rest and its contacts (with their
+  // tangential springs) as they were: the history holds lengths, not steps.
+  const Vec3 x_rest = world.store().position[0];
+  world.ChangeTimeStep(5e-5);
+  world.Run(20000);  // 1 s more
+  EXPECT_NEAR(w.force.z(), -2e-3 * 9.81, 1e-6 * 2e-3 * 9.81);
+  EXPECT_EQ(w.contacts, 3);
+  EXPECT_LT((world.store().position[0] - x_rest).norm(), 1e-9);
   EXPECT_LT(world.store().velocity[0].norm(), 1e-7);
 }
 

@@ -1,0 +1,121 @@
+// `seedbed compact` stopped with Ctrl-C in its probe phase and continued with --resume gives
+// the bits of an uninterrupted pass. The probe phase runs on its own time step (the time-step
+// rule at the probe speed, scenario/compaction.h), so the checkpoint holds a step other than the
+// roller phase's, and the resumed run must continue with it.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "seedbed/io/h5.h"
+#include "tests/fixtures/run_seedbed.h"
+#include "tests/fixtures/tiny_compaction.h"
+#include "tests/unit/io/temp_dir.h"
+
+namespace seedbed::scenario {
+namespace {
+
+namespace fs = std::filesystem;
+using io::testing::TempDir;
+using seedbed::testing::RunSeedbed;
+
+struct PassState {
+  std::vector<double> fn, probe_force, sc;
+  double probe_dt = 0, dt = 0;
+};
+
+PassState Read(const std::string& file) {
+  io::H5File f = io::H5File::OpenRead(file);
+  PassState s;
+  s.fn = f.ReadArray<double>("compaction/roller/Fn").data;
+  s.probe_force = f.ReadArray<double>("compaction/probes/force").data;
+  s.sc = f.ReadArray<double>("compaction/probes/SC").data;
+  s.probe_dt = f.OpenGroup("compaction").Attribute<double>("probe_dt_s");
+  s.dt = f.OpenGroup("input").Attribute<double>("dt_s");
+  return s;
+}
+
+// The phase recorded in a checkpoint of `compact` (0 = roller, 1 = probes), -1 if unreadable.
+int CheckpointPhase(const std::string& path) {
+  if (!fs::exists(path)) return -1;
+  try {
+    io::H5File f = io::H5File::OpenRead(path);
+    return static_cast<int>(f.OpenGroup("extra/scenario").Attribute<std::int64_t>("phase"));
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
+TEST(CompactResume, CtrlCInTheProbePhaseThenResumeGivesTheBitsOfAnUninterruptedPass) {
+  TempDir dir;
+  const std::string config = dir.File("compact.yaml");
+  seedbed::testing::WriteText(config, seedbed::testing::kTinyCompaction);
+  const std::string bed = seedbed::testing::TinyBed();
+  // A slow, long stroke, so that the probe phase lasts long enough to be interrupted, and a
+  // checkpoint every 10 ms of simulated time.
+  const std::vector<std::string> args = {"compact",   config,
+                                         "--bed",     bed,
+                                         "--speed",   "1.5",
+                                         "--depth",   "20",
+                                         "--threads", "1",
+                                         "--set",     "probes.speed_mps=0.1",
+                                         "--set",     "probes.depth_m=0.04",
+                                         "--set",     "output.checkpoint_interval_s=0.01"};
+
+  std::vector<std::string> whole_args = args;
+  const std::string whole = dir.File("whole.h5");
+  whole_args.insert(whole_args.end(), {"--out", whole});
+  const auto r = RunSeedbed(whole_args, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("probe phase time step"), std::string::npos) << r.err;
+
+  const std::string out = dir.File("resumed.h5");
+  const std::string checkpoint = dir.File("resumed.checkpoint.h5");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string log = dir.File("stopped.txt");
+    ::freopen(log.c_str(), "w", stdout);
+    ::freopen(log.c_str(), "a", stderr);
+    const std::string bin = seedbed::testing::SeedbedBinary();
+    std::vector<std::string> a = args;
+    a.insert(a.end(), {"--out", out});
+    std::vector<char*> argv = {const_cast<char*>(bin.c_str())};
+    for (auto& s : a) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    ::execv(bin.c_str(), argv.data());
+    ::_exit(127);
+  }
+  for (int k = 0; k < 6000 && CheckpointPhase(checkpoint) != 1; ++k) ::usleep(5 * 1000);
+  ASSERT_EQ(CheckpointPhase(checkpoint), 1) << "no probe-phase checkpoint within 30 s";
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const std::string stopped = seedbed::testing::ReadText(dir.File("stopped.txt"));
+  ASSERT_TRUE(WIFEXITED(status)) << stopped;
+  ASSERT_EQ(WEXITSTATUS(status), 0) << stopped;
+  ASSERT_FALSE(fs::exists(out) && io::H5File::OpenRead(out).Exists("compaction"))
+      << "the pass finished before the signal:\n"
+      << stopped;
+
+  std::vector<std::string> resume_args = args;
+  resume_args.insert(resume_args.end(), {"--out", out, "--resume"});
+  const auto resumed = RunSeedbed(resume_args, dir.path());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming from"), std::string::npos) << resumed.err;
+
+  const PassState a = Read(whole), b = Read(out);
+  EXPECT_NE(a.probe_dt, a.dt) << "the probe phase should run on a step of its own";
+  EXPECT_EQ(a.probe_dt, b.probe_dt);
+  ASSERT_FALSE(a.probe_force.empty());
+  EXPECT_EQ(a.fn, b.fn);
+  EXPECT_EQ(a.probe_force, b.probe_force);
+  EXPECT_EQ(a.sc, b.sc);
+}
+
+}  // namespace
+}  // namespace seedbed::scenario
