@@ -235,8 +235,9 @@ void Broadphase::RemoveClumps(std::span<const int> map) {
   m.clumps = std::move(kept);
 }
 
-void Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const int> changed,
-                           double ghost_margin, std::vector<BodyPair>& out) {
+std::size_t Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const int> changed,
+                                  double ghost_margin,
+                                  const std::function<void(const BodyPair&)>& visit) {
   Impl& m = *impl_;
   if (boxes.size() != m.clumps.size()) {
     throw InternalError("Broadphase::FindPairs: clump count differs from SyncBodies");
@@ -246,9 +247,8 @@ void Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const int> cha
 
   const int axis = m.options.periodic.axis;
   const double length = m.options.periodic.Length();
-  out.clear();
+  std::size_t found = 0;
   btBroadphasePairArray& pairs = m.broadphase->getOverlappingPairCache()->getOverlappingPairArray();
-  out.reserve(pairs.size());
   for (int k = 0; k < pairs.size(); ++k) {
     auto describe = [&](const btBroadphaseProxy* proxy, int& body, int& image, Aabb& box) {
       const bool ghost = DecodeGhost(proxy->m_clientObject);
@@ -265,8 +265,10 @@ void Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const int> cha
     // The dynamic tree removes pairs that stopped overlapping only gradually: check exactly.
     if (p.a == p.b || !box_a.Overlaps(box_b)) continue;
     if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
-    out.push_back(p);
+    visit(p);
+    ++found;
   }
+  return found;
 }
 
 double Broadphase::BulletPenetration(const particles::ParticleStore& store, int clump_a,

@@ -19,6 +19,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <vector>
@@ -72,11 +73,12 @@ class Broadphase {
   void RemoveClumps(std::span<const int> map);
 
   // Moves the clumps listed in `changed` to their boxes (unwrapped coordinates, `boxes` indexed
-  // by clump; wrapping happens here) and collects all overlapping pairs in Bullet's order (the
-  // neighbour list sorts what it keeps).
-  // `ghost_margin` must not change unless every clump is listed.
-  void FindPairs(std::span<const Aabb> boxes, std::span<const int> changed, double ghost_margin,
-                 std::vector<BodyPair>& out);
+  // by clump; wrapping happens here) and hands every overlapping pair to `visit`, in Bullet's
+  // order (the neighbour list sorts what it keeps), without collecting them: the candidate
+  // pairs of a settled bed would take as much memory again as the sphere pairs made of them.
+  // `ghost_margin` must not change unless every clump is listed. Returns the number of pairs.
+  std::size_t FindPairs(std::span<const Aabb> boxes, std::span<const int> changed,
+                        double ghost_margin, const std::function<void(const BodyPair&)>& visit);
 
   // Number of ghost proxies after the last FindPairs.
   int NumGhosts() const;

@@ -139,9 +139,7 @@ void NeighborList::Build(const particles::ParticleStore& store,
     }
   }
   num_proxy_updates_ += static_cast<std::int64_t>(changed.size());
-  broadphase.FindPairs(proxy_boxes_, changed, ghost_margin_, body_pairs_);
-
-  // Expand clump pairs into sphere pairs within the skin.
+  // Clump pairs are expanded into sphere pairs within the skin as the broadphase finds them.
   // Room for a few more pairs than last time: growing by doubling would hold three times the
   // list for a moment.
   const std::size_t room = sphere_pairs_.size() + sphere_pairs_.size() / 8 + 1024;
@@ -149,27 +147,29 @@ void NeighborList::Build(const particles::ParticleStore& store,
   sphere_keys_.clear();
   sphere_pairs_.reserve(room);
   sphere_keys_.reserve(room);
-  for (const BodyPair& bp : body_pairs_) {
-    int A = bp.a, B = bp.b;
-    int image = bp.image_a - bp.image_b;
-    if (store.id[A] > store.id[B]) std::swap(A, B), image = -image;
-    const Vec3 shift = image * period_;
-    if (!clump_boxes_[A].Overlaps(clump_boxes_[B].Shifted(shift))) continue;
-    const int cls = classes.Of(store.material[A], store.material[B]);
-    if (cls < 0) MissingLaw(material_names, store.material[A], store.material[B]);
-    for (int p = store.first_sphere[A]; p < store.first_sphere[A + 1]; ++p) {
-      const auto& sp = store.sphere_world[p];
-      for (int q = store.first_sphere[B]; q < store.first_sphere[B + 1]; ++q) {
-        const auto& sq = store.sphere_world[q];
-        const double reach = sp.radius + sq.radius + skin;
-        if ((sq.centre + shift - sp.centre).squaredNorm() >= reach * reach) continue;
-        PairKey key{static_cast<std::uint32_t>(cls), SphereKey(store.id[A], store.sphere_local[p]),
-                    SphereKey(store.id[B], store.sphere_local[q])};
-        sphere_keys_.push_back(key);
-        sphere_pairs_.push_back({p, q, A, B, image});
-      }
-    }
-  }
+  num_body_pairs_ =
+      broadphase.FindPairs(proxy_boxes_, changed, ghost_margin_, [&](const BodyPair& bp) {
+        int A = bp.a, B = bp.b;
+        int image = bp.image_a - bp.image_b;
+        if (store.id[A] > store.id[B]) std::swap(A, B), image = -image;
+        const Vec3 shift = image * period_;
+        if (!clump_boxes_[A].Overlaps(clump_boxes_[B].Shifted(shift))) return;
+        const int cls = classes.Of(store.material[A], store.material[B]);
+        if (cls < 0) MissingLaw(material_names, store.material[A], store.material[B]);
+        for (int p = store.first_sphere[A]; p < store.first_sphere[A + 1]; ++p) {
+          const auto& sp = store.sphere_world[p];
+          for (int q = store.first_sphere[B]; q < store.first_sphere[B + 1]; ++q) {
+            const auto& sq = store.sphere_world[q];
+            const double reach = sp.radius + sq.radius + skin;
+            if ((sq.centre + shift - sp.centre).squaredNorm() >= reach * reach) continue;
+            PairKey key{static_cast<std::uint32_t>(cls),
+                        SphereKey(store.id[A], store.sphere_local[p]),
+                        SphereKey(store.id[B], store.sphere_local[q])};
+            sphere_keys_.push_back(key);
+            sphere_pairs_.push_back({p, q, A, B, image});
+          }
+        }
+      });
   SortByKey(sphere_pairs_, sphere_keys_, sphere_ranges_);
 
   sphere_reference_.resize(store.NumSpheres());

@@ -108,16 +108,16 @@ class NeighborList {
   std::int64_t num_builds() const { return num_builds_; }
   std::int64_t num_geometry_builds() const { return num_geometry_builds_; }
   std::int64_t num_proxy_updates() const { return num_proxy_updates_; }
-  std::size_t num_body_pairs() const { return body_pairs_.size(); }
+  std::size_t num_body_pairs() const { return num_body_pairs_; }
 
  private:
   Options options_;
   Vec3 period_ = Vec3::Zero();
   void BuildIncidence(std::size_t num_clumps);
 
-  std::vector<BodyPair> body_pairs_;
-  std::vector<Aabb> clump_boxes_;  // spheres at the last full build, enlarged by skin / 2
-  std::vector<Aabb> proxy_boxes_;  // what the broadphase holds
+  std::size_t num_body_pairs_ = 0;  // clump pairs of the last full build
+  std::vector<Aabb> clump_boxes_;   // spheres at the last full build, enlarged by skin / 2
+  std::vector<Aabb> proxy_boxes_;   // what the broadphase holds
   double ghost_margin_ = 0;
   std::vector<SpherePair> sphere_pairs_;
   std::vector<PairKey> sphere_keys_;
