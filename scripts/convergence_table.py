@@ -8,7 +8,8 @@ import sys
 import h5py
 
 out = sys.argv[1] if len(sys.argv) > 1 else "out/convergence"
-names = ["base", "shallow", "shallow_wide2", "shallow_long", "base_p19", "shallow_p19",
+names = ["base", "base_probe_pass_dt", "base_dt_rayleigh", "base_dt2", "base_seed2", "deep",
+         "shallow", "shallow_wide2", "shallow_long", "base_p19", "shallow_p19",
          "shallow_wide_p19", "shallow_wide2_p19", "shallow_dt2_p19", "shallow_seed2_p19"]
 # Each variant against the default slice with the same probes, or, for the variants of the
 # 0.2 m deep slice, against that slice.
@@ -25,15 +26,15 @@ for name in names:
                 a = f["compaction"].attrs
                 s = f["summary"].attrs
                 sc = f["compaction/probes/SC"][()]
-                rows[(name, depth)] = dict(Fn0=a["Fn0_N"], SC=a["SC_kPa"], probes=len(sc),
+                rows[(name, depth)] = dict(Fn0=a["Fn0_N"], SC=a["SC_kPa"], probes=len(sc), sc=sc,
                                            SC_se=sc.std(ddof=1) / math.sqrt(len(sc)),
                                            spheres=int(a["spheres"]), wall=s["wall_s"],
                                            steps=int(s["steps"]))
         except (OSError, KeyError):
             pass
 print("| variant | h (mm) | probes | spheres | Fn0 (N) | change | SC (kPa) | change | "
-      "SC std. error | wall (s) |")
-print("|---|---|---|---|---|---|---|---|---|---|")
+      "SC std. error | wall (s) | steps |")
+print("|---|---|---|---|---|---|---|---|---|---|---|")
 for name in names:
     base = reference(name)
     for depth in (40, 100):
@@ -45,4 +46,17 @@ for name in names:
         dF = "" if same else f"{100 * (r['Fn0'] / b['Fn0'] - 1):+.1f} %"
         dS = "" if same else f"{100 * (r['SC'] / b['SC'] - 1):+.1f} %"
         print(f"| {name} | {depth} | {r['probes']} | {r['spheres']} | {r['Fn0']:.0f} | {dF} | "
-              f"{r['SC']:.0f} | {dS} | {r['SC_se']:.0f} | {r['wall']:.0f} |")
+              f"{r['SC']:.0f} | {dS} | {r['SC_se']:.0f} | {r['wall']:.0f} | {r['steps']} |")
+# Passes with the same roller phase (the same Fn0 to the bit: only the probe phase differs) are
+# compared probe by probe: the mean of the per-probe differences and its standard error.
+for name in names:
+    base = reference(name)
+    for depth in (40, 100):
+        r, b = rows.get((name, depth)), rows.get((base, depth))
+        if not r or not b or name == base or r["Fn0"] != b["Fn0"] or len(r["sc"]) != len(b["sc"]):
+            continue
+        d = r["sc"] - b["sc"]
+        se = d.std(ddof=1) / math.sqrt(len(d))
+        print(f"paired {name} - {base} at h = {depth} mm: SC_i {100 * d.mean() / b['sc'].mean():+.1f} % "
+              f"+- {100 * se / b['sc'].mean():.1f} % ({d.mean():+.1f} +- {se:.1f} kPa over "
+              f"{len(d)} probes)")

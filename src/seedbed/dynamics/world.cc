@@ -234,27 +234,42 @@ void World::Run(std::int64_t steps, const std::function<void(World&)>& after_ste
   }
 }
 
-std::vector<char> World::RestingContacts() const {
-  std::vector<char> touching(store_.NumClumps(), 0);
-  const auto& pairs = list_.sphere_pairs();
-  if (sphere_forces_.force.size() == pairs.size()) {
-    for (std::size_t k = 0; k < pairs.size(); ++k) {
-      if (sphere_forces_.force[k].squaredNorm() > 0) {
-        touching[pairs[k].clump_a] = touching[pairs[k].clump_b] = 1;
-      }
-    }
-  }
+std::vector<char> World::SupportedClumps() const {
+  const int n = static_cast<int>(store_.NumClumps());
+  // Contacts of the last step with geometry: resting geometry supports, moving geometry carries.
+  std::vector<char> seed(n, 0), carried(n, 0);
   const auto& gpairs = list_.geometry_pairs();
   if (geometry_forces_.force.size() == gpairs.size()) {
     for (std::size_t k = 0; k < gpairs.size(); ++k) {
+      if (geometry_forces_.force[k].squaredNorm() == 0) continue;
       const geometry::Geometry& g = geometries_[gpairs[k].geometry];
-      if (geometry_forces_.force[k].squaredNorm() > 0 && g.velocity.squaredNorm() == 0 &&
-          g.motion.spin.squaredNorm() == 0) {
-        touching[gpairs[k].clump] = 1;
-      }
+      const bool rests = g.velocity.squaredNorm() == 0 && g.motion.spin.squaredNorm() == 0;
+      (rests ? seed : carried)[gpairs[k].clump] = 1;
     }
   }
-  return touching;
+  // Connected components of the clump-clump contacts, without the carried clumps.
+  std::vector<int> parent(n);
+  for (int i = 0; i < n; ++i) parent[i] = i;
+  auto find = [&](int i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  const auto& pairs = list_.sphere_pairs();
+  if (sphere_forces_.force.size() == pairs.size()) {
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const int a = pairs[k].clump_a, b = pairs[k].clump_b;
+      if (sphere_forces_.force[k].squaredNorm() == 0 || carried[a] || carried[b]) continue;
+      const int ra = find(a), rb = find(b);
+      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    }
+  }
+  std::vector<char> supported_root(n, 0);
+  for (int i = 0; i < n; ++i) {
+    if (seed[i] && !carried[i]) supported_root[find(i)] = 1;
+  }
+  std::vector<char> supported(n, 0);
+  for (int i = 0; i < n; ++i) supported[i] = !carried[i] && supported_root[find(i)];
+  return supported;
 }
 
 Energies World::ComputeEnergies() const {

@@ -111,9 +111,11 @@ class World {
   const std::vector<geometry::Geometry>& geometries() const { return geometries_; }
 
   Energies ComputeEnergies() const;
-  // 1 for each clump that touched another clump or a resting geometry (no velocity, no spin) in
-  // the last step, 0 for one in the air or carried only by moving geometry.
-  std::vector<char> RestingContacts() const;
+  // 1 for each clump the resting geometry (no velocity, no spin) carries through the contacts of
+  // the last step: it touches resting geometry, or a chain of touching clumps leads to one that
+  // does, and neither it nor a clump of the chain touches moving geometry. 0 for clods in the
+  // air and for clods a moving body carries (stuck to a spinning roller).
+  std::vector<char> SupportedClumps() const;
   const StageTimes& stage_times() const { return times_; }
   void ResetStageTimes() { times_ = StageTimes{}; }
   const contact::ForcePassStats& last_stats() const { return stats_; }

@@ -319,11 +319,12 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
         log::Warning("compact: the steady track is only ", (x_b - x_a) * 1e3, " mm long for ",
                      opt.probes.count, " probes; they will be close together");
       }
-      // The surface under a probe is that of the soil: clods still in the air (thrown by the
-      // spinning roller) or carried only by the roller are left out; one over a probe once
-      // set its start 0.17 m high, and the stroke never reached the soil.
+      // The surface under a probe is that of the soil that rests on the bin: clods in the air
+      // or stuck to the spinning roller are left out. One of them, carried by the roller over
+      // a probe, once set that probe's start 0.17 m above the soil, and its stroke never
+      // reached it.
       SurfaceOptions so = bed.surface;
-      so.include_clump = world.RestingContacts();
+      so.include_clump = world.SupportedClumps();
       for (int i = 0; i < opt.probes.count; ++i) {
         const double x = x_a + (i + 0.5) * (x_b - x_a) / opt.probes.count;
         const double y = bin.width * (i % 2 == 0 ? 0.25 : 0.75);

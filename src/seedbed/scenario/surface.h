@@ -33,7 +33,7 @@ struct SurfaceOptions {
   int periodic_axis = -1;      // 1 for y periodic
   double period = 0;           // [m]
   // If not empty, one entry per clump: only the clumps with a nonzero entry make the surface
-  // (World::RestingContacts leaves out clods in the air).
+  // (World::SupportedClumps leaves out clods in the air).
   std::vector<char> include_clump;
 };
 

@@ -1,6 +1,6 @@
 // The ball-drop surface of scenario/surface.h against hand-computed heights, and the clods it
-// leaves out when told to: a clod in the air over a probe once set that probe's start 0.17 m
-// above the soil (World::RestingContacts).
+// leaves out when told to: a clod carried by the spinning roller over a probe once set that
+// probe's start 0.17 m above the soil (World::SupportedClumps).
 #include "seedbed/scenario/surface.h"
 
 #include <gtest/gtest.h>
@@ -60,19 +60,22 @@ TEST(Surface, ClodsInTheAirAreLeftOutWhenOnlyRestingClumpsCount) {
   dynamics::World world(BoxOptions(1e-5, Vec3(-1, -1, -0.1), Vec3(1, 1, 1)),
                         SingleMaterialSetup(&model));
   AddLayer(world);
-  // A clod flying 0.17 m above the layer, and a pair of clods touching each other in the air.
+  // A clod flying 0.17 m above the layer, a pair of clods touching each other in the air, and
+  // one resting on the layer.
   particles::ClumpSpec flying = SphereSpec(Vec3(4 * kR, 4 * kR, 0.17), kR);
   flying.velocity = Vec3(0, 0, 2.0);
   world.AddClump(flying);
   world.AddClump(SphereSpec(Vec3(12 * kR, 12 * kR, 0.2), kR));
   world.AddClump(SphereSpec(Vec3(12 * kR, 12 * kR, 0.2 + 1.99 * kR), kR));
+  world.AddClump(SphereSpec(Vec3(15 * kR, 15 * kR, 0.999 * kR * (1 + std::sqrt(2.0))), kR));
   world.Step();
-  const std::vector<char> resting = world.RestingContacts();
-  ASSERT_EQ(resting.size(), 103u);
+  const std::vector<char> resting = world.SupportedClumps();
+  ASSERT_EQ(resting.size(), 104u);
   for (int i = 0; i < 100; ++i) EXPECT_EQ(resting[i], 1) << "layer clump " << i;
   EXPECT_EQ(resting[100], 0) << "a clod in the air touches nothing";
-  EXPECT_EQ(resting[101], 1) << "two clods in contact touch each other";
-  EXPECT_EQ(resting[102], 1);
+  EXPECT_EQ(resting[101], 0) << "two clods touching each other in the air are not supported";
+  EXPECT_EQ(resting[102], 0);
+  EXPECT_EQ(resting[103], 1) << "a clod on the layer rests on the floor through it";
 
   SurfaceOptions o;
   const double layer_top = world.store().position[44].z() + kR;
@@ -85,8 +88,9 @@ TEST(Surface, ClodsInTheAirAreLeftOutWhenOnlyRestingClumpsCount) {
   EXPECT_THROW(SurfaceHeightAt(world.store(), 4 * kR, 4 * kR, o), InternalError);
 }
 
-TEST(Surface, ClodsCarriedOnlyByMovingGeometryDoNotRest) {
-  // A clod on a rising plate (a lifted roller, say) touches moving geometry only.
+TEST(Surface, ClodsCarriedByMovingGeometryDoNotRest) {
+  // Clods on a rising plate (a lifted roller, say), one of them touching it and one only the
+  // other clod, are carried, not supported.
   SpringDashpot model;
   dynamics::World world(BoxOptions(1e-5, Vec3(-1, -1, -0.1), Vec3(1, 1, 1)),
                         SingleMaterialSetup(&model));
@@ -98,11 +102,13 @@ TEST(Surface, ClodsCarriedOnlyByMovingGeometryDoNotRest) {
   world.AddGeometry(plate);
   world.AddGeometry(FloorPlane());
   world.AddClump(SphereSpec(Vec3(0, 0, 0.11 + 0.999 * kR), kR));  // on the plate
+  world.AddClump(SphereSpec(Vec3(0, 0, 0.11 + 2.997 * kR), kR));  // on that clod
   world.AddClump(SphereSpec(Vec3(0.3, 0, 0.999 * kR), kR));       // on the floor
   world.Step();
-  const std::vector<char> resting = world.RestingContacts();
+  const std::vector<char> resting = world.SupportedClumps();
   EXPECT_EQ(resting[0], 0);
-  EXPECT_EQ(resting[1], 1);
+  EXPECT_EQ(resting[1], 0);
+  EXPECT_EQ(resting[2], 1);
 }
 
 }  // namespace
