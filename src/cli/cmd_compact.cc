@@ -46,6 +46,7 @@ void AddCompactCommand(CLI::App& app) {
     Config root = Config::LoadFile(args->config.path, args->config.overrides);
     const scenario::CompactionResult r =
         scenario::RunCompaction(root, args->bed, args->speed, args->depth, args->out, args->resume);
+    if (r.stopped) return;  // the checkpoint to resume from is all it wrote
     std::printf("compact: %s\n", r.Describe().c_str());
     std::printf("output: %s\n", args->out.c_str());
     if (!args->plot.empty() && !scenario::RunContext::Interrupted()) {

@@ -147,8 +147,7 @@ CompactionOptions CompactionOptions::FromConfig(const Config& root) {
   o.probes.clearance = p.NonNegative("clearance_m", o.probes.clearance);
   o.probes.material = p.Get<std::string>("material", o.probes.material);
   o.probes.settle = p.NonNegative("settle_s", o.probes.settle);
-  o.probes.own_time_step =
-      p.OneOf("time_step", "probe_speed", {"probe_speed", "pass"}) == "probe_speed";
+  o.probes.own_time_step = p.OneOf("time_step", "pass", {"probe_speed", "pass"}) == "probe_speed";
   Config w = root.ChildOrEmpty("window");
   o.window.onset_fraction = w.InRange("onset_fraction", o.window.onset_fraction, 0.0, 0.9);
   o.window.smooth_s = w.NonNegative("smooth_s", o.window.smooth_s);
@@ -377,6 +376,7 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
   context.Finish(phase == 2);
   if (phase != 2) {
     log::Info("compact: stopped; resume with --resume");
+    result.stopped = true;
     return result;
   }
 

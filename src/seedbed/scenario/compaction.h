@@ -22,7 +22,7 @@
 //     clearance_m: 0.01    # the tips start this far above the local surface
 //     material: steel
 //     settle_s: 0.1        # wait after the roller has left, before the probes start
-//     time_step: probe_speed  # or pass: see below
+//     time_step: pass      # or probe_speed: see below
 //   window: {onset_fraction: 0.05, smooth_s: 0.05, band_sigmas: 3, band_fraction: 0.05}
 //
 // Phases: (1) the roller, its bottom at depth h below the bed's surface height (h = 0, see
@@ -34,12 +34,12 @@
 // the slice), penetrate synchronously; the force on each is sampled at 100 Hz; SC_i = max F_i / S
 // with S = pi d^2 / 4, and SC = max of the average force / S (the paper's definition), in kPa.
 //
-// Time step of the probe phase: the run's time-step rule (Scene) with the probe speed as the
-// reference speed instead of time_step.reference_speed_mps (the roller phase), kept within the
-// stable limit (10 steps per contact) at the speed of the fastest clump when the probes start:
-// clods the spinning roller throws at the end of its pass still fly. On the default slice this
-// is the Rayleigh bound, 1.7 times the roller-phase step. `time_step: pass` keeps the step of
-// the roller phase; a fixed time_step.dt is kept in both phases.
+// Time step of the probe phase: by default (`time_step: pass`) that of the roller phase. With
+// `time_step: probe_speed` the probe phase re-applies the run's time-step rule (Scene) with the
+// probe speed as the reference speed instead of time_step.reference_speed_mps, kept within the
+// stable limit (10 steps per contact) at the speed of the fastest clump when the probes start;
+// on the default slice that is the Rayleigh bound, 1.7 times the roller-phase step, and it
+// lowered every probe's SC, by 8 % on average (docs/convergence.md), so it is not the default.
 #pragma once
 
 #include <string>
@@ -76,7 +76,7 @@ struct ProbeOptions {
   double clearance = 0.01;
   std::string material = "steel";
   double settle = 0.1;
-  bool own_time_step = true;  // time_step: probe_speed (true) or pass
+  bool own_time_step = false;  // time_step: probe_speed (true) or pass
 };
 
 struct CompactionOptions {
@@ -111,6 +111,7 @@ struct CompactionResult {
   double SC_std_kPa = 0;                           // standard deviation of SC_probe
   double probe_dt_s = 0;                           // time step of the probe phase
   double probe_reference_speed_mps = 0;            // its reference speed
+  bool stopped = false;  // interrupted (Ctrl-C): only the checkpoint was written, no result
   // Cost.
   int clumps = 0;
   int spheres = 0;

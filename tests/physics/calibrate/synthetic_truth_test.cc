@@ -54,14 +54,8 @@ contact:
       friction: 0.33
       rolling_friction: 0.15
 roller: {diameter_m: 0.08, approach_m: 0.005, lift_speed_mps: 0.5}
-probes: {count: 2, depth_m: 0.012, speed_mps: 0.5, clearance_m: 0.005, settle_s: 0.02,
-         time_step: pass}
+probes: {count: 2, depth_m: 0.012, speed_mps: 0.5, clearance_m: 0.005, settle_s: 0.02}
 )";
-// The probes keep the roller-phase step (time_step: pass): this is the realisation the test was
-// checked on (seeds 3-8). Each DEM run is its own tiny bed, and eight runs of one parameter
-// against Fn0 and the SC of two shallow probes are at the edge of what identifies it: with the
-// probe phase on its own step the truth pass at seed 5 measured SC = 0 (both probes in voids),
-// the refinement went elsewhere and the Gaussian process of Fn0 took the seven runs for noise.
 
 constexpr double kSpeed = 1.4, kDepth = 12;
 constexpr double kTruth = 0.45;  // the hidden roller-soil friction (not a design point)

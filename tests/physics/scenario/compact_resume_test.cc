@@ -1,7 +1,7 @@
 // `seedbed compact` stopped with Ctrl-C in its probe phase and continued with --resume gives
-// the bits of an uninterrupted pass. The probe phase runs on its own time step (the time-step
-// rule at the probe speed, scenario/compaction.h), so the checkpoint holds a step other than the
-// roller phase's, and the resumed run must continue with it.
+// the bits of an uninterrupted pass, with the probe phase on its own time step
+// (probes.time_step: probe_speed, scenario/compaction.h): the checkpoint holds a step other than
+// the roller phase's, and the resumed run must continue with it.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -64,7 +64,8 @@ TEST(CompactResume, CtrlCInTheProbePhaseThenResumeGivesTheBitsOfAnUninterruptedP
                                          "--threads", "1",
                                          "--set",     "probes.speed_mps=0.1",
                                          "--set",     "probes.depth_m=0.04",
-                                         "--set",     "output.checkpoint_interval_s=0.01"};
+                                         "--set",     "output.checkpoint_interval_s=0.01",
+                                         "--set",     "probes.time_step=probe_speed"};
 
   std::vector<std::string> whole_args = args;
   const std::string whole = dir.File("whole.h5");
@@ -101,6 +102,10 @@ TEST(CompactResume, CtrlCInTheProbePhaseThenResumeGivesTheBitsOfAnUninterruptedP
   ASSERT_FALSE(fs::exists(out) && io::H5File::OpenRead(out).Exists("compaction"))
       << "the pass finished before the signal:\n"
       << stopped;
+  EXPECT_NE(stopped.find("resume with --resume"), std::string::npos) << stopped;
+  EXPECT_EQ(stopped.find("Fn0 ="), std::string::npos) << "a stopped pass reports no result\n"
+                                                      << stopped;
+  EXPECT_EQ(stopped.find("output: "), std::string::npos) << stopped;
 
   std::vector<std::string> resume_args = args;
   resume_args.insert(resume_args.end(), {"--out", out, "--resume"});
