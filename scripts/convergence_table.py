@@ -8,12 +8,17 @@ import sys
 import h5py
 
 out = sys.argv[1] if len(sys.argv) > 1 else "out/convergence"
-names = ["base", "base_probe_pass_dt", "base_dt_rayleigh", "base_dt2", "base_seed2", "deep",
-         "shallow", "shallow_wide2", "shallow_long", "base_p19", "shallow_p19",
+names = ["base", "base_probe_dt", "base_dt_rayleigh", "base_dt2", "base_seed2", "deep",
+         "shallow", "shallow_probe_dt", "shallow_long_probe_dt", "shallow_wide2", "shallow_long",
+         "base_p19", "shallow_p19",
          "shallow_wide_p19", "shallow_wide2_p19", "shallow_dt2_p19", "shallow_seed2_p19"]
 # Each variant against the default slice with the same probes, or, for the variants of the
 # 0.2 m deep slice, against that slice.
 def reference(name):
+    if name == "base_dt_rayleigh":  # its probes run at the Rayleigh bound too
+        return "base_probe_dt"
+    if name == "shallow_long_probe_dt":
+        return "shallow_probe_dt"
     probes = "_p19" if name.endswith("_p19") else ""
     if name.startswith("shallow") and name not in ("shallow", "shallow_p19"):
         return "shallow" + probes
