@@ -263,8 +263,6 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
   auto save = [&](io::Group& g) {
     g.SetAttribute("phase", static_cast<std::int64_t>(phase));
     g.SetAttribute("t_probe", t_probe);
-    g.SetAttribute("probe_dt", result.probe_dt_s);
-    g.SetAttribute("probe_reference_speed", result.probe_reference_speed_mps);
     g.WriteVector("probe_x", result.probe_x_m);
     g.WriteVector("probe_y", result.probe_y_m);
     g.WriteVector("probe_surface", result.probe_surface_m);
@@ -279,8 +277,6 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
   context.RestoreScenario([&](const io::Group& g) {
     phase = g.Attribute<std::int64_t>("phase");
     t_probe = g.Attribute<double>("t_probe");
-    result.probe_dt_s = g.Attribute<double>("probe_dt");
-    result.probe_reference_speed_mps = g.Attribute<double>("probe_reference_speed");
     result.probe_x_m = g.ReadVector<double>("probe_x");
     result.probe_y_m = g.ReadVector<double>("probe_y");
     result.probe_surface_m = g.ReadVector<double>("probe_surface");
@@ -343,14 +339,12 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
                      " diameters raise SC: use fewer probes (probes.count) or a wider or longer "
                      "bed (docs/convergence.md)");
       }
-      // The probe phase takes the time step of its own fastest motion (compaction.h).
-      result.probe_dt_s = world.dt();
+      // With probes.time_step: probe_speed the probe phase takes a step of its own
+      // (compaction.h); a checkpoint of the phase carries it.
       if (opt.probes.own_time_step) {
         double v_max = 0;
         for (const Vec3& v : world.store().velocity) v_max = std::max(v_max, v.norm());
         const TimeStepReport ts = scene->ChangeReferenceSpeed(opt.probes.speed, v_max);
-        result.probe_reference_speed_mps = opt.probes.speed;
-        result.probe_dt_s = ts.dt;
         log::Info("compact: probe phase time step: ", ts.Describe(), "; fastest clump ", v_max,
                   " m/s");
       }
@@ -381,6 +375,7 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
   }
 
   // Results.
+  result.probe_dt_s = world.dt();  // the step the probe phase ended with
   roller_series();
   result.window = DetectContactWindow(result.time_s, result.Fn_N, opt.window);
   result.Fn0_N = result.window.mean;
@@ -455,7 +450,6 @@ void WriteCompactionResult(io::Group& g, const CompactionResult& r) {
   g.SetAttribute("SC_mean_kPa", r.SC_mean_kPa);
   g.SetAttribute("SC_std_kPa", r.SC_std_kPa);
   g.SetAttribute("probe_dt_s", r.probe_dt_s);
-  g.SetAttribute("probe_reference_speed_mps", r.probe_reference_speed_mps);
   g.SetAttribute("clumps", static_cast<std::int64_t>(r.clumps));
   g.SetAttribute("spheres", static_cast<std::int64_t>(r.spheres));
   g.SetAttribute("steps", r.steps);
@@ -502,7 +496,6 @@ CompactionResult ReadCompactionResult(const io::Group& g) {
   r.SC_std_kPa = g.Attribute<double>("SC_std_kPa");
   if (g.HasAttribute("probe_dt_s")) {  // absent in files written before the probe-phase step
     r.probe_dt_s = g.Attribute<double>("probe_dt_s");
-    r.probe_reference_speed_mps = g.Attribute<double>("probe_reference_speed_mps");
   }
   r.clumps = static_cast<int>(g.Attribute<std::int64_t>("clumps"));
   r.spheres = static_cast<int>(g.Attribute<std::int64_t>("spheres"));

@@ -39,7 +39,8 @@
 // probe speed as the reference speed instead of time_step.reference_speed_mps, kept within the
 // stable limit (10 steps per contact) at the speed of the fastest clump when the probes start;
 // on the default slice that is the Rayleigh bound, 1.7 times the roller-phase step, and it
-// lowered every probe's SC, by 8 % on average (docs/convergence.md), so it is not the default.
+// lowered SC by 8-10 % on the 0.2 m and the default slice (docs/convergence.md), so it is not
+// the default.
 #pragma once
 
 #include <string>
@@ -110,7 +111,6 @@ struct CompactionResult {
   double SC_mean_kPa = 0;                          // mean of SC_probe
   double SC_std_kPa = 0;                           // standard deviation of SC_probe
   double probe_dt_s = 0;                           // time step of the probe phase
-  double probe_reference_speed_mps = 0;            // its reference speed
   bool stopped = false;  // interrupted (Ctrl-C): only the checkpoint was written, no result
   // Cost.
   int clumps = 0;

@@ -456,6 +456,7 @@ void Scene::FinishSetup(bool keep_time_step) {
 }
 
 TimeStepReport Scene::ChangeReferenceSpeed(double reference_speed, double fastest_speed) {
+  if (requested_dt_ > 0) return time_step_;  // a fixed time_step.dt holds in every phase
   TimeStepReport rep = TimeStepLimits(reference_speed);
   if (!std::isfinite(rep.rayleigh_time)) return time_step_;
   rep.dt = RuleTimeStep(rep);

@@ -67,8 +67,8 @@ class Scene {
   // started with, which was checked then (a bed derives it from its first batch of clods).
   void FinishSetup(bool keep_time_step = false);
 
-  // The time step rule (time_step.rayleigh_fraction and steps_per_contact, or the fixed
-  // time_step.dt) re-applied for a phase of the run whose contacts of interest are at
+  // The time step rule (time_step.rayleigh_fraction and steps_per_contact; a fixed
+  // time_step.dt is kept) re-applied for a phase of the run whose contacts of interest are at
   // `reference_speed` [m/s] instead of time_step.reference_speed_mps, and kept within the stable
   // limit (kMinStepsPerContact steps per contact) at `fastest_speed`, the fastest clump's: the
   // world continues with the new step (World::ChangeTimeStep). Returns the new step's report.

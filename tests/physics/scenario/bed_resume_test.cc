@@ -4,9 +4,6 @@
 // clods, so a resumed run must take it from the checkpoint (it once compared the checkpoint's
 // time step with the provisional one of an empty scene and refused to resume).
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -54,25 +51,12 @@ TEST(BedResume, CtrlCThenResumeGivesTheBitsOfAnUninterruptedBed) {
 
   const std::string out = dir.File("resumed.h5");
   const std::string checkpoint = dir.File("resumed.run.checkpoint.h5");
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string log = dir.File("stopped.txt");
-    ::freopen(log.c_str(), "w", stdout);
-    ::freopen(log.c_str(), "a", stderr);
-    const std::string bin = seedbed::testing::SeedbedBinary();
-    ::execl(bin.c_str(), bin.c_str(), "bed", config.c_str(), "--set", every.c_str(), "--threads",
-            "1", "--out", out.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  for (int k = 0; k < 1200 && !fs::exists(checkpoint); ++k) ::usleep(20 * 1000);
-  ASSERT_TRUE(fs::exists(checkpoint)) << "no checkpoint within 24 s";
-  ::kill(pid, SIGINT);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  const std::string stopped = seedbed::testing::ReadText(dir.File("stopped.txt"));
-  ASSERT_TRUE(WIFEXITED(status)) << stopped;
-  ASSERT_EQ(WEXITSTATUS(status), 0) << stopped;
+  const auto run = seedbed::testing::InterruptSeedbed(
+      {"bed", config, "--set", every, "--threads", "1", "--out", out}, dir.File("stopped.txt"),
+      [&] { return fs::exists(checkpoint); }, 24);
+  const std::string& stopped = run.log;
+  ASSERT_TRUE(run.ready) << "no checkpoint within 24 s\n" << stopped;
+  ASSERT_EQ(run.exit_code, 0) << stopped;
   ASSERT_FALSE(fs::exists(out)) << "the bed finished before the signal:\n" << stopped;
   EXPECT_NE(stopped.find("bed: rain"), std::string::npos) << stopped;
   EXPECT_NE(stopped.find("resume with --resume"), std::string::npos) << stopped;

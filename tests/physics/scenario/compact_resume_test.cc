@@ -3,9 +3,6 @@
 // (probes.time_step: probe_speed, scenario/compaction.h): the checkpoint holds a step other than
 // the roller phase's, and the resumed run must continue with it.
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -76,29 +73,13 @@ TEST(CompactResume, CtrlCInTheProbePhaseThenResumeGivesTheBitsOfAnUninterruptedP
 
   const std::string out = dir.File("resumed.h5");
   const std::string checkpoint = dir.File("resumed.checkpoint.h5");
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string log = dir.File("stopped.txt");
-    ::freopen(log.c_str(), "w", stdout);
-    ::freopen(log.c_str(), "a", stderr);
-    const std::string bin = seedbed::testing::SeedbedBinary();
-    std::vector<std::string> a = args;
-    a.insert(a.end(), {"--out", out});
-    std::vector<char*> argv = {const_cast<char*>(bin.c_str())};
-    for (auto& s : a) argv.push_back(s.data());
-    argv.push_back(nullptr);
-    ::execv(bin.c_str(), argv.data());
-    ::_exit(127);
-  }
-  for (int k = 0; k < 6000 && CheckpointPhase(checkpoint) != 1; ++k) ::usleep(5 * 1000);
-  ASSERT_EQ(CheckpointPhase(checkpoint), 1) << "no probe-phase checkpoint within 30 s";
-  ::kill(pid, SIGINT);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  const std::string stopped = seedbed::testing::ReadText(dir.File("stopped.txt"));
-  ASSERT_TRUE(WIFEXITED(status)) << stopped;
-  ASSERT_EQ(WEXITSTATUS(status), 0) << stopped;
+  std::vector<std::string> stop_args = args;
+  stop_args.insert(stop_args.end(), {"--out", out});
+  const auto run = seedbed::testing::InterruptSeedbed(
+      stop_args, dir.File("stopped.txt"), [&] { return CheckpointPhase(checkpoint) == 1; }, 30);
+  const std::string& stopped = run.log;
+  ASSERT_TRUE(run.ready) << "no probe-phase checkpoint within 30 s\n" << stopped;
+  ASSERT_EQ(run.exit_code, 0) << stopped;
   ASSERT_FALSE(fs::exists(out) && io::H5File::OpenRead(out).Exists("compaction"))
       << "the pass finished before the signal:\n"
       << stopped;
