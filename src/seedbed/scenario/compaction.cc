@@ -284,6 +284,7 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
   if (!context.resumed()) {
     io::ReadCheckpoint(bed_path, world, {}, {.restore_clock = false, .same_geometry = false});
     scene->FinishSetup();
+    context.RecordTimeStep();
   }
   log::Info("compact: ", result.speed_mps, " m/s at ", depth_mm, " mm over a bed of ",
             world.store().NumClumps(), " clumps; surface at ", surface * 1e3, " mm");

@@ -131,8 +131,7 @@ RunContext::RunContext(Scene& scene, const OutputOptions& output,
                      std::vector<double>{t.principal_moments.x(), t.principal_moments.y(),
                                          t.principal_moments.z()});
     }
-    input.SetAttribute("dt_s", world.dt());
-    input.SetAttribute("time_step", scene_.time_step().Describe());
+    RecordTimeStep();
     snapshots_ = std::make_unique<io::SnapshotWriter>(*file_, output_.Base());
   }
   next_snapshot_ = world.time();
@@ -147,6 +146,15 @@ RunContext::RunContext(Scene& scene, const OutputOptions& output,
 }
 
 RunContext::~RunContext() = default;
+
+void RunContext::RecordTimeStep() {
+  io::Group input = file_->OpenGroup("input");
+  input.SetAttribute("dt_s", scene_.world().dt());
+  const TimeStepReport& rep = scene_.time_step();
+  if (rep.rayleigh_time > 0 && std::isfinite(rep.rayleigh_time)) {
+    input.SetAttribute("time_step", rep.Describe());
+  }
+}
 
 void RunContext::RestoreScenario(const std::function<void(const io::Group&)>& restore) {
   if (!resumed_) return;

@@ -68,6 +68,9 @@ class RunContext {
   // checkpoint unless asked to keep it (or the run was interrupted).
   void Finish(bool completed);
   void WriteCheckpointNow();
+  // Writes the time step into /input (dt_s and its report). The constructor does; a scenario
+  // that sets up its particles after it (compact reads its bed then) calls it again.
+  void RecordTimeStep();
 
   io::H5File& file() { return *file_; }
   sensors::Recorder& recorder() { return *recorder_; }

@@ -32,28 +32,15 @@ using seedbed::testing::TinySweep;
 
 // The /compaction group of a pass file as docs/scenario.md documents it: attributes, then
 // datasets. A dataset or attribute added to WriteCompactionResult must be added here and there.
-const std::vector<std::string> kCompactionAttributes = {"speed_mps",
-                                                        "depth_mm",
-                                                        "surface_height_m",
-                                                        "slice_width_m",
-                                                        "force_scale",
-                                                        "Fn0_N",
-                                                        "Fn0_std_N",
-                                                        "draught_N",
-                                                        "t0_s",
-                                                        "t1_s",
-                                                        "t2_s",
-                                                        "t3_s",
-                                                        "SC_kPa",
-                                                        "SC_mean_kPa",
-                                                        "SC_std_kPa",
-                                                        "probe_dt_s",
-                                                        "clumps",
-                                                        "spheres",
-                                                        "steps",
-                                                        "wall_s",
-                                                        "sphere_steps_per_s",
-                                                        "description"};
+const std::vector<std::string> kCompactionAttributes = {
+    "speed_mps",     "depth_mm",    "surface_height_m",
+    "slice_width_m", "force_scale", "Fn0_N",
+    "Fn0_std_N",     "draught_N",   "t0_s",
+    "t1_s",          "t2_s",        "t3_s",
+    "SC_kPa",        "SC_mean_kPa", "SC_std_kPa",
+    "probe_dt_s",    "clumps",      "spheres",
+    "steps",         "wall_s",      "sphere_steps_per_s",
+    "description"};
 const std::vector<std::string> kCompactionDatasets = {
     "roller/time",  "roller/Fn",    "roller/draught", "roller/x",
     "probes/x",     "probes/y",     "probes/surface", "probes/time",
@@ -201,6 +188,22 @@ TEST(CompactionScenario, PassFileHoldsExactlyTheDocumentedDatasets) {
   for (const auto& name : kCompactionDatasets) {
     EXPECT_NE(doc.find("`" + name + "`"), std::string::npos) << name << " undocumented";
   }
+}
+
+// /input records the time step the pass ran with (the bed is read after the file is opened, so
+// the time step is written again once it is known), not the placeholder of a scene without
+// particles.
+TEST(CompactionScenario, InputRecordsThePassTimeStep) {
+  const SweepResult r = TinySweep();
+  io::H5File f = io::H5File::OpenRead(r.paths.PassFile(r.points.front().name));
+  const io::Group input = f.OpenGroup("input");
+  const double dt = input.Attribute<double>("dt_s");
+  // The default probe phase keeps the pass's time step.
+  EXPECT_EQ(dt, f.OpenGroup("compaction").Attribute<double>("probe_dt_s"));
+  const std::string report = input.Attribute<std::string>("time_step");
+  EXPECT_EQ(report.find("nan"), std::string::npos) << report;
+  EXPECT_NE(report.find(StrCat("dt = ", dt, " s")), std::string::npos) << report;
+  EXPECT_NE(report.find("steps per contact"), std::string::npos) << report;
 }
 
 // Bad input stops with a clear message before any simulation: no output file is created and
