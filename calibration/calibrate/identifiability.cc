@@ -54,7 +54,8 @@ Identifiability AnalyseIdentifiability(const std::vector<FreeParameter>& params,
       }
     }
   }
-  const Eigen::MatrixXd fz = dz.cwiseInverse().asDiagonal() * fisher_u * dz.cwiseInverse().asDiagonal();
+  const Eigen::MatrixXd fz =
+      dz.cwiseInverse().asDiagonal() * fisher_u * dz.cwiseInverse().asDiagonal();
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(0.5 * (fz + fz.transpose()));
   r.fisher_eigenvalues = eig.eigenvalues();
   r.fisher_eigenvectors = eig.eigenvectors();
@@ -67,10 +68,11 @@ Identifiability AnalyseIdentifiability(const std::vector<FreeParameter>& params,
   r.verdict.resize(p);
   for (Eigen::Index i = 0; i < p; ++i) {
     const auto& pa = params[i];
-    std::string line = StrCat("  ", pa.name, " = ", Fmt(r.theta(i), 4),
-                              pa.unit.empty() ? "" : " " + pa.unit);
+    std::string line =
+        StrCat("  ", pa.name, " = ", Fmt(r.theta(i), 4), pa.unit.empty() ? "" : " " + pa.unit);
     if (std::isfinite(r.std(i))) {
-      line += StrCat(" +- ", Fmt(r.std(i), 2), r.theta(i) != 0 ? " (" + Percent(r.std(i) / std::abs(r.theta(i))) + ")" : "");
+      line += StrCat(" +- ", Fmt(r.std(i), 2),
+                     r.theta(i) != 0 ? " (" + Percent(r.std(i) / std::abs(r.theta(i))) + ")" : "");
       const double su = r.std_unit(i);
       r.verdict[i] = su < 0.05   ? "pinned down"
                      : su < 0.25 ? "loosely determined"
@@ -92,11 +94,11 @@ Identifiability AnalyseIdentifiability(const std::vector<FreeParameter>& params,
       for (Eigen::Index j = i + 1; j < p; ++j) {
         const double c = r.correlation(i, j);
         if (std::abs(c) < 0.7) continue;
-        pairs += StrCat("  ", params[i].name, " and ", params[j].name, " trade off",
-                        std::abs(c) >= 0.9 ? " strongly" : "", " (correlation ", Fmt(c, 2), "): ",
-                        c < 0 ? "raising one and lowering the other"
-                              : "raising or lowering both together",
-                        " changes the observations little\n");
+        pairs += StrCat(
+            "  ", params[i].name, " and ", params[j].name, " trade off",
+            std::abs(c) >= 0.9 ? " strongly" : "", " (correlation ", Fmt(c, 2), "): ",
+            c < 0 ? "raising one and lowering the other" : "raising or lowering both together",
+            " changes the observations little\n");
       }
     }
     text += pairs.empty() ? "No pair of parameters is strongly correlated (all |r| < 0.7).\n"

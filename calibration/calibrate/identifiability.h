@@ -26,10 +26,10 @@
 namespace seedbed::calibration {
 
 struct Identifiability {
-  Eigen::VectorXd theta;        // at the optimum
-  Eigen::MatrixXd covariance;   // physical units; empty when C_u is
-  Eigen::VectorXd std;          // sqrt(diag); nan when unavailable
-  Eigen::VectorXd std_unit;     // sigma_u
+  Eigen::VectorXd theta;       // at the optimum
+  Eigen::MatrixXd covariance;  // physical units; empty when C_u is
+  Eigen::VectorXd std;         // sqrt(diag); nan when unavailable
+  Eigen::VectorXd std_unit;    // sigma_u
   Eigen::MatrixXd correlation;
   Eigen::VectorXd fisher_eigenvalues;   // ascending, in relative coordinates
   Eigen::MatrixXd fisher_eigenvectors;  // columns, same order

@@ -50,8 +50,8 @@ double Pchip::operator()(double x) const {
   if (x >= x_[n - 1]) {
     return y_[n - 1] + (x - x_[n - 1]) * (y_[n - 1] - y_[n - 2]) / (x_[n - 1] - x_[n - 2]);
   }
-  const std::size_t i = static_cast<std::size_t>(
-      std::upper_bound(x_.begin(), x_.end(), x) - x_.begin() - 1);
+  const std::size_t i =
+      static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), x) - x_.begin() - 1);
   const double h = x_[i + 1] - x_[i], t = (x - x_[i]) / h;
   const double h00 = (1 + 2 * t) * (1 - t) * (1 - t), h10 = t * (1 - t) * (1 - t);
   const double h01 = t * t * (3 - 2 * t), h11 = t * t * (t - 1);

@@ -112,7 +112,8 @@ void ReadCsvRows(Measurements& m, const std::string& path, double relative_std) 
       }
     }
     const int ci = AddCondition(m, c);
-    auto add = [&](Quantity q, double value, const std::vector<double>* stds, const char* std_name) {
+    auto add = [&](Quantity q, double value, const std::vector<double>* stds,
+                   const char* std_name) {
       Observation o;
       o.condition = ci;
       o.quantity = q;

@@ -41,10 +41,10 @@ enum class ScDefinition { kMaxOfMean, kMeanOfMax };
 
 struct Condition {
   double speed_mps = 0;
-  double depth_mm = 0;           // depth rows
-  double force_setpoint_N = 0;   // set-point rows
+  double depth_mm = 0;          // depth rows
+  double force_setpoint_N = 0;  // set-point rows
   bool setpoint = false;
-  std::string Label() const;     // "v = 1 m/s, h = 40 mm" / "v = 0.95 m/s, F0 = 1600 N"
+  std::string Label() const;  // "v = 1 m/s, h = 40 mm" / "v = 0.95 m/s, F0 = 1600 N"
 };
 
 struct Observation {

@@ -55,15 +55,19 @@ std::vector<FreeParameter> DefaultParameters(const Config& scenario) {
   const auto [material, pair] = ParticlePair(scenario);
   const std::string p = StrCat("contact.pairs.", pair, ".");
   std::vector<FreeParameter> out;
-  out.push_back({"surface_energy", {p + "params.surface_energy"}, 5, 60,
-                 ParameterScale::kLinear, "J/m^2"});
-  out.push_back({"plasticity_ratio", {p + "params.plasticity_ratio"}, 0.3, 0.9,
-                 ParameterScale::kLinear, ""});
-  out.push_back({"shear_modulus", {StrCat("materials.", material, ".shear_modulus")}, 3e5, 3e6,
-                 ParameterScale::kLog, "Pa"});
+  out.push_back(
+      {"surface_energy", {p + "params.surface_energy"}, 5, 60, ParameterScale::kLinear, "J/m^2"});
+  out.push_back(
+      {"plasticity_ratio", {p + "params.plasticity_ratio"}, 0.3, 0.9, ParameterScale::kLinear, ""});
+  out.push_back({"shear_modulus",
+                 {StrCat("materials.", material, ".shear_modulus")},
+                 3e5,
+                 3e6,
+                 ParameterScale::kLog,
+                 "Pa"});
   out.push_back({"friction", {p + "friction"}, 0.1, 0.8, ParameterScale::kLinear, ""});
-  out.push_back({"rolling_friction", {p + "rolling_friction"}, 0.02, 0.4, ParameterScale::kLinear,
-                 ""});
+  out.push_back(
+      {"rolling_friction", {p + "rolling_friction"}, 0.02, 0.4, ParameterScale::kLinear, ""});
   return out;
 }
 
@@ -121,8 +125,7 @@ Eigen::VectorXd ToPhysical(const std::vector<FreeParameter>& params, const Eigen
   return t;
 }
 
-Eigen::VectorXd ToUnitCube(const std::vector<FreeParameter>& params,
-                           const Eigen::VectorXd& theta) {
+Eigen::VectorXd ToUnitCube(const std::vector<FreeParameter>& params, const Eigen::VectorXd& theta) {
   Eigen::VectorXd u(theta.size());
   for (Eigen::Index i = 0; i < theta.size(); ++i) u(i) = params[i].ToUnit(theta(i));
   return u;

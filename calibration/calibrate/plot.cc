@@ -27,7 +27,8 @@ std::string Script() {
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share/seedbed/plot_calibration.py";
+    const fs::path installed =
+        exe.parent_path().parent_path() / "share/seedbed/plot_calibration.py";
     if (fs::is_regular_file(installed, ec)) return installed.string();
   }
   return SEEDBED_CALIBRATION_PLOT_SCRIPT;
@@ -40,7 +41,8 @@ std::vector<std::string> PlotCalibration(const std::string& calibration_h5,
   const std::string python = SEEDBED_PYTHON, script = Script();
   std::error_code ec;
   if (access(python.c_str(), X_OK) != 0) {
-    Fail("plots: the interpreter ", python, " is missing (apt-get install python3-matplotlib "
+    Fail("plots: the interpreter ", python,
+         " is missing (apt-get install python3-matplotlib "
          "python3-h5py)");
   }
   if (!fs::is_regular_file(script, ec)) Fail("plots: the script ", script, " is missing");

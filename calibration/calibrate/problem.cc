@@ -125,12 +125,12 @@ Problem ReadProblem(const Config& root, const std::string& out) {
   p.refine.min_improvement = refine.InRange("min_improvement", p.refine.min_improvement, 0, 1);
 
   const Config budget = root.ChildOrEmpty("budget");
-  p.budget = budget.Get<int>("dem_runs", p.design.initial_points + 1 +
-                                             p.refine.max_rounds * (p.refine.points + 1));
+  p.budget = budget.Get<int>(
+      "dem_runs", p.design.initial_points + 1 + p.refine.max_rounds * (p.refine.points + 1));
   if (p.budget < p.design.initial_points + 1) {
     Fail(budget.OriginOf("dem_runs"), ": budget.dem_runs = ", p.budget,
-         ": must cover the initial design and its confirmation run (",
-         p.design.initial_points + 1, ")");
+         ": must cover the initial design and its confirmation run (", p.design.initial_points + 1,
+         ")");
   }
 
   const Config sur = root.ChildOrEmpty("surrogate");
@@ -151,16 +151,18 @@ Problem ReadProblem(const Config& root, const std::string& out) {
   if (p.dem.workers < 0) Fail(dem.OriginOf("workers"), ": dem.workers must be >= 0");
   p.dem.threads = dem.Get<int>("threads", 0);
   if (p.dem.threads < 0) Fail(dem.OriginOf("threads"), ": dem.threads must be >= 0");
-  if (p.dem.threads == 0) p.dem.threads = std::max(1, omp_get_num_procs() / std::max(1, p.dem.workers));
+  if (p.dem.threads == 0)
+    p.dem.threads = std::max(1, omp_get_num_procs() / std::max(1, p.dem.workers));
   const std::string base = WithoutH5(out);
   const std::string work = dem.Get<std::string>("work_dir", "");
   p.dem.work_dir = work.empty() ? base + ".work" : Resolve(dem, "work_dir", work);
   p.dem.keep_files = dem.Get<bool>("keep_files", false);
   const Config output = root.ChildOrEmpty("output");
   const std::string material = output.Get<std::string>("material", "");
-  p.material_out = material.empty() ? base + "_material.yaml" : Resolve(output, "material", material);
+  p.material_out =
+      material.empty() ? base + "_material.yaml" : Resolve(output, "material", material);
   const std::string plots = output.Get<std::string>("plots", "");
-  p.plots_dir = plots.empty() ? base + "_plots"
+  p.plots_dir = plots.empty()     ? base + "_plots"
                 : plots == "none" ? std::string("none")
                                   : Resolve(output, "plots", plots);
   root.CheckAllUsed();

@@ -39,16 +39,16 @@ struct DesignOptions {
 };
 
 struct RefineOptions {
-  int points = 0;          // design points per refinement round
-  double shrink = 0.5;     // half-width of round r's box: shrink^r of the full range's half-width
-  int max_rounds = 4;      // refinement rounds after the initial design
+  int points = 0;       // design points per refinement round
+  double shrink = 0.5;  // half-width of round r's box: shrink^r of the full range's half-width
+  int max_rounds = 4;   // refinement rounds after the initial design
   double min_improvement = 0.05;  // stop when the confirmed misfit improves by less (relative)
 };
 
 struct DemOptions {
-  int workers = 0;   // worker processes; 0: run the jobs in this process
-  int threads = 0;   // OpenMP threads per job; 0: cores / max(workers, 1)
-  std::string work_dir;  // beds and passes; default <out without .h5>.work
+  int workers = 0;          // worker processes; 0: run the jobs in this process
+  int threads = 0;          // OpenMP threads per job; 0: cores / max(workers, 1)
+  std::string work_dir;     // beds and passes; default <out without .h5>.work
   bool keep_files = false;  // keep each point's bed and pass files after its results are stored
   std::string program;      // the seedbed executable for worker processes (the CLI sets it)
 };
@@ -56,11 +56,11 @@ struct DemOptions {
 enum class CovarianceScaling { kAuto, kAlways, kNever };
 
 struct Problem {
-  std::string config_path;             // the calibrate config file
-  std::string resolved_config;         // its resolved text (stored in calib.h5)
-  std::string scenario_path;           // absolute path of the scenario config
+  std::string config_path;                      // the calibrate config file
+  std::string resolved_config;                  // its resolved text (stored in calib.h5)
+  std::string scenario_path;                    // absolute path of the scenario config
   std::vector<std::string> scenario_overrides;  // scenario_set + the calibration's own
-  std::string resolved_scenario;       // scenario with scenario_set, as YAML (stored)
+  std::string resolved_scenario;                // scenario with scenario_set, as YAML (stored)
   Measurements measurements;
   std::vector<FreeParameter> params;
   int budget = 0;

@@ -7,9 +7,7 @@
 
 namespace seedbed::calibration {
 
-double ExponentialCurve::operator()(double depth_mm) const {
-  return a * std::expm1(b * depth_mm);
-}
+double ExponentialCurve::operator()(double depth_mm) const { return a * std::expm1(b * depth_mm); }
 
 namespace {
 void CheckCurves(std::vector<ExponentialCurve>& curves, const char* what) {
@@ -28,15 +26,17 @@ void CheckCurves(std::vector<ExponentialCurve>& curves, const char* what) {
 }
 }  // namespace
 
-ResponseSurface::ResponseSurface(std::vector<ExponentialCurve> fn0, std::vector<ExponentialCurve> sc)
+ResponseSurface::ResponseSurface(std::vector<ExponentialCurve> fn0,
+                                 std::vector<ExponentialCurve> sc)
     : fn0_(std::move(fn0)), sc_(std::move(sc)) {
   CheckCurves(fn0_, "Fn0");
   CheckCurves(sc_, "SC");
 }
 
 ResponseSurface ResponseSurface::Paper() {
-  return ResponseSurface({{0.6, 4000, 0.009026}, {1.0, 6025, 0.007269}, {1.4, 8260, 0.006015}},
-                         {{0.6, -550.3, -0.03747}, {1.0, -517.8, -0.03762}, {1.4, -497.5, -0.03783}});
+  return ResponseSurface(
+      {{0.6, 4000, 0.009026}, {1.0, 6025, 0.007269}, {1.4, 8260, 0.006015}},
+      {{0.6, -550.3, -0.03747}, {1.0, -517.8, -0.03762}, {1.4, -497.5, -0.03783}});
 }
 
 double ResponseSurface::Evaluate(const std::vector<ExponentialCurve>& curves, double depth_mm,

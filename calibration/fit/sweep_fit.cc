@@ -121,17 +121,17 @@ SweepFit FitSweep(const Sweep& sweep, const FitOptions& options) {
   // SC(Fn0) pools every point of the sweep, and its three parameters need curvature the noisy SC
   // of a small sweep may not show: a relation the data do not determine is reported as skipped,
   // with the reason, instead of failing the fits of the other relations.
-  out.sc_vs_fn0 = attempt(
-      "sc_vs_fn0", 0, CurveModel::kPower, sc_fn0, "SC(Fn0), all speeds",
-      [&](const CurveData& d, const std::string& label) -> std::optional<CurveFit> {
-        try {
-          return FitPower(d, label, options);
-        } catch (const Error& e) {
-          log::Warning(sweep.origin, ": ", label, " skipped: ", e.what());
-          out.skipped.push_back({"sc_vs_fn0", 0, e.what()});
-          return std::nullopt;
-        }
-      });
+  out.sc_vs_fn0 =
+      attempt("sc_vs_fn0", 0, CurveModel::kPower, sc_fn0, "SC(Fn0), all speeds",
+              [&](const CurveData& d, const std::string& label) -> std::optional<CurveFit> {
+                try {
+                  return FitPower(d, label, options);
+                } catch (const Error& e) {
+                  log::Warning(sweep.origin, ": ", label, " skipped: ", e.what());
+                  out.skipped.push_back({"sc_vs_fn0", 0, e.what()});
+                  return std::nullopt;
+                }
+              });
 
   if (out.fn0_vs_depth.empty() && out.sc_vs_depth.empty() && out.fn0_vs_speed.empty() &&
       !out.sc_vs_fn0) {

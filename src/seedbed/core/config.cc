@@ -117,7 +117,6 @@ void ApplyOverride(YAML::Node root, const std::string& text, const std::string& 
   }
 }
 
-
 // ---- include: --------------------------------------------------------------------------------
 
 using Origins = std::map<std::string, std::string>;

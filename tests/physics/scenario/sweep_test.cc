@@ -34,29 +34,44 @@ using seedbed::testing::TinyBed;
 using seedbed::testing::TinySweep;
 
 // The merged sweep file as docs/scenario.md documents it.
-const std::vector<std::string> kResults = {
-    "speed_mps", "depth_mm",  "Fn0_N",       "Fn0_std_N",        "SC_kPa",
-    "SC_std_kPa", "Fn_std_N", "Fn0_samples", "Fn0_effective_samples", "SC_probe_std_kPa",
-    "SC_mean_kPa", "probes",  "draught_N",   "t1_s",             "t2_s",
-    "wall_s",     "steps",    "spheres",     "sphere_steps_per_s", "point"};
-const std::vector<std::string> kPoints = {"speed_mps", "depth_mm", "Fn0_N",  "SC_kPa", "status",
-                                          "message",   "file",     "rank",   "ran"};
+const std::vector<std::string> kResults = {"speed_mps",
+                                           "depth_mm",
+                                           "Fn0_N",
+                                           "Fn0_std_N",
+                                           "SC_kPa",
+                                           "SC_std_kPa",
+                                           "Fn_std_N",
+                                           "Fn0_samples",
+                                           "Fn0_effective_samples",
+                                           "SC_probe_std_kPa",
+                                           "SC_mean_kPa",
+                                           "probes",
+                                           "draught_N",
+                                           "t1_s",
+                                           "t2_s",
+                                           "wall_s",
+                                           "steps",
+                                           "spheres",
+                                           "sphere_steps_per_s",
+                                           "point"};
+const std::vector<std::string> kPoints = {"speed_mps", "depth_mm", "Fn0_N", "SC_kPa", "status",
+                                          "message",   "file",     "rank",  "ran"};
 const std::vector<std::string> kInput = {"config", "seed", "seedbed_version", "bed"};
 const std::vector<std::string> kBedAttributes = {
-    "file", "surface_height_m", "clumps", "spheres", "bulk_density_kg_m3", "solid_fraction",
-    "description"};
-const std::vector<std::string> kSummary = {"points", "done",    "failed", "pending",
+    "file",           "surface_height_m", "clumps", "spheres", "bulk_density_kg_m3",
+    "solid_fraction", "description"};
+const std::vector<std::string> kSummary = {"points",   "done",  "failed", "pending",
                                            "complete", "ranks", "jobs",   "threads_per_point",
                                            "wall_s",   "line"};
 
-#define EXPECT_ERROR(stmt, text)                                                   \
-  do {                                                                             \
-    try {                                                                          \
-      stmt;                                                                        \
-      ADD_FAILURE() << "no error thrown";                                          \
-    } catch (const Error& e) {                                                     \
+#define EXPECT_ERROR(stmt, text)                                                  \
+  do {                                                                            \
+    try {                                                                         \
+      stmt;                                                                       \
+      ADD_FAILURE() << "no error thrown";                                         \
+    } catch (const Error& e) {                                                    \
       EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what(); \
-    }                                                                              \
+    }                                                                             \
   } while (false)
 
 std::string ReadFile(const std::string& path) {
@@ -105,10 +120,10 @@ TEST(Sweep, MergedFileHoldsExactlyTheDocumentedDatasets) {
   EXPECT_NE(config.find("checkpoint_interval_s"), std::string::npos);  // resolved defaults
   EXPECT_EQ(f.ReadScalar<std::int64_t>("input/seed"), 3);
   EXPECT_EQ(f.OpenGroup("summary").Attribute<std::int64_t>("complete"), 1);
-  EXPECT_EQ(f.OpenGroup("results").ReadStrings("point"),
-            (std::vector<std::string>{"sweep_points/h10mm_v1.5mps.h5",
-                                      "sweep_points/h20mm_v1.5mps.h5",
-                                      "sweep_points/h30mm_v1.5mps.h5"}));
+  EXPECT_EQ(
+      f.OpenGroup("results").ReadStrings("point"),
+      (std::vector<std::string>{"sweep_points/h10mm_v1.5mps.h5", "sweep_points/h20mm_v1.5mps.h5",
+                                "sweep_points/h30mm_v1.5mps.h5"}));
   const std::string doc = ReadFile(SEEDBED_SOURCE_DIR "/docs/scenario.md");
   for (const auto* list : {&kResults, &kPoints, &kInput, &kBedAttributes, &kSummary}) {
     for (const auto& name : *list) {
@@ -159,7 +174,8 @@ TEST(Sweep, ResumeSkipsFinishedPointsAndRecordsAFailingPoint) {
   ASSERT_EQ(again.Count(PointStatus::kDone), 3);
   for (const auto& p : again.points) EXPECT_FALSE(p.ran) << p.name;
   const SweepResult shared = TinySweep();
-  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(again.points[i].row.Fn0_N, shared.points[i].row.Fn0_N);
+  for (std::size_t i = 0; i < 3; ++i)
+    EXPECT_EQ(again.points[i].row.Fn0_N, shared.points[i].row.Fn0_N);
 
   // The grid grows by one point whose checkpoint (from a crash, say) is unreadable: that point
   // fails with the message, the others are still not rerun, the results keep them.
@@ -201,8 +217,9 @@ TEST(Sweep, AnEarlierSweepIsNeverOverwritten) {
   TempDir dir;
   SweepOptions o = CopyOfSharedSweep(dir);
   o.resume = false;
-  EXPECT_ERROR(RunSweep(TinyConfig(), o), "holds the points of an earlier sweep; continue it with "
-                                          "--resume");
+  EXPECT_ERROR(RunSweep(TinyConfig(), o),
+               "holds the points of an earlier sweep; continue it with "
+               "--resume");
   o.resume = true;
   EXPECT_ERROR(RunSweep(TinyConfig(kTinySweepGrid, "window: {band_fraction: 0.1}\n"), o),
                "was started with another config (only the `sweep` grid may change on --resume)");

@@ -11,10 +11,15 @@ namespace seedbed::calibration {
 namespace {
 
 std::vector<FreeParameter> Params() {
-  return {{"friction", {"contact.pairs.0.friction"}, 0.1, 0.8, ParameterScale::kLinear, ""},
-          {"rolling_friction", {"contact.pairs.0.rolling_friction"}, 0.02, 0.4,
-           ParameterScale::kLinear, ""},
-          {"shear_modulus", {"materials.soil.shear_modulus"}, 1e5, 1e7, ParameterScale::kLog, "Pa"}};
+  return {
+      {"friction", {"contact.pairs.0.friction"}, 0.1, 0.8, ParameterScale::kLinear, ""},
+      {"rolling_friction",
+       {"contact.pairs.0.rolling_friction"},
+       0.02,
+       0.4,
+       ParameterScale::kLinear,
+       ""},
+      {"shear_modulus", {"materials.soil.shear_modulus"}, 1e5, 1e7, ParameterScale::kLog, "Pa"}};
 }
 
 TEST(Identifiability, PhysicalCovarianceVerdictsAndTradeOffs) {

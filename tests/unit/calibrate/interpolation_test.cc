@@ -1,4 +1,5 @@
-// Monotone interpolation and the depth of a force set point (calibration/calibrate/interpolation.h).
+// Monotone interpolation and the depth of a force set point
+// (calibration/calibrate/interpolation.h).
 #include "calibration/calibrate/interpolation.h"
 
 #include <gtest/gtest.h>

@@ -64,16 +64,17 @@ TEST(LeastSquares, LinearModelsGiveTheKnownOptimumAndCovariance) {
 TEST(LeastSquares, NonlinearOptimumFromSeveralStarts) {
   // (u1 - u0^2) / 0.1 and (u0 - 0.7): minimum at u = (0.7, 0.49), a curved valley.
   LeastSquaresProblem p;
-  auto valley = std::make_unique<FunctionModel>(2, [](const Eigen::VectorXd& u, Eigen::VectorXd* g) {
-    if (g) *g = Eigen::Vector2d(-2 * u(0), 1);
-    return u(1) - u(0) * u(0);
-  });
+  auto valley =
+      std::make_unique<FunctionModel>(2, [](const Eigen::VectorXd& u, Eigen::VectorXd* g) {
+        if (g) *g = Eigen::Vector2d(-2 * u(0), 1);
+        return u(1) - u(0) * u(0);
+      });
   auto along = Linear(Eigen::Vector2d(1, 0), 0);
   p.models = {valley.get(), along.get()};
   p.target = Eigen::Vector2d(0, 0.7);
   p.sigma = Eigen::Vector2d(0.1, 1);
-  const LeastSquaresFit fit =
-      MinimiseLeastSquares(p, {Eigen::Vector2d(0, 1), Eigen::Vector2d(1, 0), Eigen::Vector2d(0.5, 0.5)});
+  const LeastSquaresFit fit = MinimiseLeastSquares(
+      p, {Eigen::Vector2d(0, 1), Eigen::Vector2d(1, 0), Eigen::Vector2d(0.5, 0.5)});
   EXPECT_NEAR(fit.u(0), 0.7, 1e-6);
   EXPECT_NEAR(fit.u(1), 0.49, 1e-6);
   // Covariance of the linearised problem: J = [[-1.4, 1] / 0.1, [1, 0]].

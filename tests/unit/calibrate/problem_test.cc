@@ -78,9 +78,9 @@ TEST_F(ProblemTest, ReadsFieldDataWithSetPoints) {
         "0.95,nan,1600,396,4.9,nan\n"
         "0.95,40,nan,300,5,1200\n"
         "0.95,40,nan,310,5,nan\n");
-  const Problem p = Read(std::string("scenario: scenario.yaml\n") +
-                         "measurements: {csv: field.csv, setpoint_depths_mm: [60, 20]}\n" +
-                         kTwoParams);
+  const Problem p =
+      Read(std::string("scenario: scenario.yaml\n") +
+           "measurements: {csv: field.csv, setpoint_depths_mm: [60, 20]}\n" + kTwoParams);
   EXPECT_EQ(p.NumObservations(), 4);  // SC, SC + Fn0, SC (a replicate)
   EXPECT_EQ(p.measurements.conditions.size(), 2u);
   // Passes: the depth row's condition, then the set point's speed at each set-point depth.
@@ -93,11 +93,11 @@ TEST_F(ProblemTest, ReadsFieldDataWithSetPoints) {
 
 TEST_F(ProblemTest, FewerObservationsThanParameters) {
   Write("one.csv", "speed_mps,depth_mm,SC_kPa\n1.0,40,300\n");
-  EXPECT_NE(ErrorOf(std::string("scenario: scenario.yaml\nmeasurements: {csv: one.csv}\n") +
-                    kTwoParams)
-                .find("1 observation (" + dir_.File("one.csv") +
-                      ") for 2 free parameters: need at least as many"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(std::string("scenario: scenario.yaml\nmeasurements: {csv: one.csv}\n") + kTwoParams)
+          .find("1 observation (" + dir_.File("one.csv") +
+                ") for 2 free parameters: need at least as many"),
+      std::string::npos);
 }
 
 TEST_F(ProblemTest, BoundsMustBeOrdered) {
@@ -118,10 +118,10 @@ parameters:
 
 TEST_F(ProblemTest, MissingColumnsAreNamed) {
   Write("nosc.csv", "speed_mps,depth_mm,Fn0_N\n1.0,40,300\n1.0,60,500\n");
-  EXPECT_NE(ErrorOf(std::string("scenario: scenario.yaml\nmeasurements: {csv: nosc.csv}\n") +
-                    kTwoParams)
-                .find("missing column 'SC_kPa'"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(std::string("scenario: scenario.yaml\nmeasurements: {csv: nosc.csv}\n") + kTwoParams)
+          .find("missing column 'SC_kPa'"),
+      std::string::npos);
   Write("nodepth.csv", "speed_mps,SC_kPa\n1.0,300\n1.0,500\n");
   EXPECT_NE(ErrorOf(std::string("scenario: scenario.yaml\nmeasurements: {csv: nodepth.csv}\n") +
                     kTwoParams)
@@ -134,10 +134,10 @@ TEST_F(ProblemTest, MissingColumnsAreNamed) {
                 .find("both.csv:2: give exactly one of depth_mm and force_setpoint_N"),
             std::string::npos);
   Write("sp.csv", "speed_mps,force_setpoint_N,SC_kPa\n1.0,1000,300\n1,1600,400\n");
-  EXPECT_NE(ErrorOf(std::string("scenario: scenario.yaml\nmeasurements: {csv: sp.csv}\n") +
-                    kTwoParams)
-                .find("need at least two depths"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf(std::string("scenario: scenario.yaml\nmeasurements: {csv: sp.csv}\n") + kTwoParams)
+          .find("need at least two depths"),
+      std::string::npos);
 }
 
 TEST_F(ProblemTest, UnknownParameterKeyPaths) {
@@ -147,8 +147,7 @@ parameters:
   - {name: gamma, key: contact.pairs.1.params.surface_enrgy, lower: 5, upper: 60}
 )");
   EXPECT_NE(e.find("contact.pairs.1.params.surface_enrgy"), std::string::npos) << e;
-  EXPECT_NE(e.find("parameters (gamma -> contact.pairs.1.params.surface_enrgy)"),
-            std::string::npos)
+  EXPECT_NE(e.find("parameters (gamma -> contact.pairs.1.params.surface_enrgy)"), std::string::npos)
       << e;
   e = ErrorOf(R"(scenario: scenario.yaml
 measurements: {curves: paper}
@@ -176,8 +175,8 @@ parameters:
 
 TEST_F(ProblemTest, NoRunStartsOnBadInputAndOutputIsNotOverwritten) {
   // A valid problem, but an existing --out without --resume: refused before any job starts.
-  const Problem p = Read(std::string("scenario: scenario.yaml\nmeasurements: {curves: paper}\n") +
-                         kTwoParams);
+  const Problem p =
+      Read(std::string("scenario: scenario.yaml\nmeasurements: {curves: paper}\n") + kTwoParams);
   std::ofstream(dir_.File("calib.h5")) << "not hdf5";
   auto executor = MakeInProcessExecutor(1);
   try {

@@ -56,8 +56,7 @@ TEST(Config, OverridesCreateAndReplaceValues) {
   Config c = Config::FromString("a:\n  b: 1\nlist: [{x: 1}, {x: 2}]\n",
                                 {"a.b=3", "a.c.d=[1, 2]", "list.1.x=5"});
   EXPECT_EQ(c.Child("a").Get<int>("b", 0), 3);
-  EXPECT_EQ(c.Child("a").Child("c").Get<std::vector<double>>("d", {}),
-            (std::vector<double>{1, 2}));
+  EXPECT_EQ(c.Child("a").Child("c").Get<std::vector<double>>("d", {}), (std::vector<double>{1, 2}));
   Config list = c.List("list");
   ASSERT_EQ(list.Size(), 2u);
   EXPECT_EQ(list.Element(1).Get<int>("x", 0), 5);

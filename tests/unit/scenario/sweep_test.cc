@@ -13,14 +13,14 @@
 namespace seedbed::scenario {
 namespace {
 
-#define EXPECT_ERROR(stmt, text)                                                   \
-  do {                                                                             \
-    try {                                                                          \
-      stmt;                                                                        \
-      ADD_FAILURE() << "no error thrown";                                          \
-    } catch (const Error& e) {                                                     \
+#define EXPECT_ERROR(stmt, text)                                                  \
+  do {                                                                            \
+    try {                                                                         \
+      stmt;                                                                       \
+      ADD_FAILURE() << "no error thrown";                                         \
+    } catch (const Error& e) {                                                    \
       EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what(); \
-    }                                                                              \
+    }                                                                             \
   } while (false)
 
 // Standard error of the mean of n samples, over many independent records.
@@ -93,11 +93,14 @@ TEST(SweepGrid, DefaultsAreThePapersGridAndAreRecorded) {
 }
 
 TEST(SweepGrid, BadGridsNameTheKey) {
-  auto grid = [](const std::string& yaml) { return SweepGrid::FromConfig(Config::FromString(yaml)); };
+  auto grid = [](const std::string& yaml) {
+    return SweepGrid::FromConfig(Config::FromString(yaml));
+  };
   EXPECT_ERROR(grid("sweep: {depths_mm: []}"), "sweep.depths_mm: empty list");
   EXPECT_ERROR(grid("sweep: {depths_mm: [0, -5]}"), "sweep.depths_mm: -5: must be >= 0");
   EXPECT_ERROR(grid("sweep: {speeds_mps: [0.6, 0]}"), "sweep.speeds_mps: 0: must be > 0");
-  EXPECT_ERROR(grid("sweep: {speeds_mps: [0.6, 1.0, 0.6]}"), "sweep.speeds_mps: 0.6 is given twice");
+  EXPECT_ERROR(grid("sweep: {speeds_mps: [0.6, 1.0, 0.6]}"),
+               "sweep.speeds_mps: 0.6 is given twice");
   EXPECT_ERROR(grid("sweep: {depths_mm: [.nan]}"), "depths_mm");
 }
 

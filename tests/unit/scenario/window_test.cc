@@ -41,14 +41,14 @@ Signal Trapezoid(double t0, double t1, double t2, double t3, double level, doubl
   return s;
 }
 
-#define EXPECT_ERROR(stmt, text)                                                   \
-  do {                                                                             \
-    try {                                                                          \
-      stmt;                                                                        \
-      ADD_FAILURE() << "no error thrown";                                          \
-    } catch (const Error& e) {                                                     \
+#define EXPECT_ERROR(stmt, text)                                                  \
+  do {                                                                            \
+    try {                                                                         \
+      stmt;                                                                       \
+      ADD_FAILURE() << "no error thrown";                                         \
+    } catch (const Error& e) {                                                    \
       EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what(); \
-    }                                                                              \
+    }                                                                             \
   } while (false)
 
 TEST(ContactWindow, RampsAndNoisyPlateauGiveTheKnownWindow) {
