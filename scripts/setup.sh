@@ -10,7 +10,7 @@ run_job=1
 [[ "${1:-}" == "--no-run" ]] && run_job=0
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git clang-format
   libbullet-dev libeigen3-dev libceres-dev libhdf5-dev hdf5-tools libyaml-cpp-dev libcli11-dev
   nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
   libopenmpi-dev openmpi-bin libfuzzylite-dev

@@ -29,3 +29,14 @@ set_tests_properties(contact.InstalledPackageBuildsAndLoadsThePlugin PROPERTIES
 # Tests that run the `seedbed` command (tests/fixtures/run_seedbed.h) need it built first.
 add_dependencies(seedbed_unit_tests seedbed_cli)
 add_dependencies(seedbed_physics_tests seedbed_cli)
+
+# House style: every source formatted with the checked-in .clang-format (skipped where no
+# clang-format is installed).
+find_program(SEEDBED_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(SEEDBED_CLANG_FORMAT)
+  add_test(NAME style.SourcesFollowClangFormat
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                   -DCLANG_FORMAT=${SEEDBED_CLANG_FORMAT}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/format_check.cmake)
+  set_tests_properties(style.SourcesFollowClangFormat PROPERTIES LABELS "unit;style" TIMEOUT 120)
+endif()
