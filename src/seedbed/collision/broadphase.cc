@@ -155,6 +155,20 @@ struct Broadphase::Impl {
     }
   }
 
+  // The clump, image and box (broadphase coordinates) a proxy stands for.
+  void Describe(const btBroadphaseProxy* proxy, int& body, int& image, Aabb& box) const {
+    const bool ghost = DecodeGhost(proxy->m_clientObject);
+    body = DecodeIndex(proxy->m_clientObject);
+    const Body& b = clumps[body];
+    image = b.image + (ghost ? 1 : 0);
+    box = b.placed;
+    if (ghost) {
+      const int axis = options.periodic.axis;
+      const double length = options.periodic.Length();
+      box.lo[axis] -= length, box.hi[axis] -= length;
+    }
+  }
+
   void Update(int i, const Aabb& target, double ghost_margin) {
     const PeriodicAxis& per = options.periodic;
     Body& body = clumps[i];
@@ -245,28 +259,72 @@ std::size_t Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const i
   for (int i : changed) m.Update(i, boxes[i], ghost_margin);
   m.broadphase->calculateOverlappingPairs(&m.dispatcher);
 
-  const int axis = m.options.periodic.axis;
-  const double length = m.options.periodic.Length();
   std::size_t found = 0;
   btBroadphasePairArray& pairs = m.broadphase->getOverlappingPairCache()->getOverlappingPairArray();
   for (int k = 0; k < pairs.size(); ++k) {
-    auto describe = [&](const btBroadphaseProxy* proxy, int& body, int& image, Aabb& box) {
-      const bool ghost = DecodeGhost(proxy->m_clientObject);
-      body = DecodeIndex(proxy->m_clientObject);
-      const Body& b = m.clumps[body];
-      image = b.image + (ghost ? 1 : 0);
-      box = b.placed;
-      if (ghost) box.lo[axis] -= length, box.hi[axis] -= length;
-    };
     BodyPair p;
     Aabb box_a, box_b;
-    describe(pairs[k].m_pProxy0, p.a, p.image_a, box_a);
-    describe(pairs[k].m_pProxy1, p.b, p.image_b, box_b);
+    m.Describe(pairs[k].m_pProxy0, p.a, p.image_a, box_a);
+    m.Describe(pairs[k].m_pProxy1, p.b, p.image_b, box_b);
     // The dynamic tree removes pairs that stopped overlapping only gradually: check exactly.
     if (p.a == p.b || !box_a.Overlaps(box_b)) continue;
     if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
     visit(p);
     ++found;
+  }
+  return found;
+}
+
+bool Broadphase::SupportsQueries() const {
+  return impl_->options.algorithm == BroadphaseAlgorithm::kDynamicTree;
+}
+
+std::size_t Broadphase::FindPairsOf(std::span<const Aabb> boxes, std::span<const int> changed,
+                                    std::span<const int> moved, std::span<const char> is_moved,
+                                    double ghost_margin,
+                                    const std::function<void(const BodyPair&)>& visit) {
+  Impl& m = *impl_;
+  if (!SupportsQueries()) throw InternalError("Broadphase::FindPairsOf: needs the dynamic tree");
+  if (boxes.size() != m.clumps.size() || is_moved.size() != m.clumps.size()) {
+    throw InternalError("Broadphase::FindPairsOf: clump count differs from SyncBodies");
+  }
+  // Moving a proxy also adds its new pairs to Bullet's pair cache (the tree finds them as it
+  // goes); the next FindPairs drops the stale ones.
+  for (int i : changed) m.Update(i, boxes[i], ghost_margin);
+  struct Collect : btBroadphaseAabbCallback {
+    std::vector<const btBroadphaseProxy*> hits;
+    bool process(const btBroadphaseProxy* proxy) override {
+      hits.push_back(proxy);
+      return true;
+    }
+  } collect;
+  std::size_t found = 0;
+  for (int i : moved) {
+    const Body& body = m.clumps[i];
+    for (const btBroadphaseProxy* own : {body.proxy, body.ghost}) {
+      if (!own) continue;
+      const bool own_ghost = own == body.ghost;
+      int self, image_a;
+      Aabb box_a;
+      m.Describe(own, self, image_a, box_a);
+      collect.hits.clear();
+      m.broadphase->aabbTest(ToBt(box_a.lo), ToBt(box_a.hi), collect);
+      for (const btBroadphaseProxy* other : collect.hits) {
+        BodyPair p;
+        Aabb box_b;
+        m.Describe(other, p.b, p.image_b, box_b);
+        const int j = p.b;
+        // The clump itself, ghost against ghost (FindPairs' collision groups), and the pairs
+        // of two moved clumps from the second of them are left out.
+        if (j == i || (own_ghost && DecodeGhost(other->m_clientObject))) continue;
+        if (is_moved[j] && j < i) continue;
+        if (!box_a.Overlaps(box_b)) continue;
+        p.a = i, p.image_a = image_a;
+        if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
+        visit(p);
+        ++found;
+      }
+    }
   }
   return found;
 }

@@ -35,6 +35,29 @@ Aabb GeometryBox(const geometry::Geometry& g) {
   return box;
 }
 
+// The runs of one interaction class in keys sorted by PairKey.
+void MakeRanges(const std::vector<PairKey>& keys, std::vector<ClassRange>& ranges) {
+  ranges.clear();
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const auto cls = keys[i].pair_class;
+    if (ranges.empty() || ranges.back().pair_class != cls) {
+      ranges.push_back({cls, static_cast<std::int32_t>(i), static_cast<std::int32_t>(i)});
+    }
+    ranges.back().end = static_cast<std::int32_t>(i + 1);
+  }
+}
+
+// Box of clump i's spheres at their current centres, enlarged by `half` (half the skin).
+Aabb ClumpBox(const particles::ParticleStore& store, int i, double half) {
+  Aabb box{Vec3::Constant(kInf), Vec3::Constant(-kInf)};
+  for (int s = store.first_sphere[i]; s < store.first_sphere[i + 1]; ++s) {
+    const auto& sw = store.sphere_world[s];
+    box.lo = box.lo.cwiseMin(sw.centre - Vec3::Constant(sw.radius + half));
+    box.hi = box.hi.cwiseMax(sw.centre + Vec3::Constant(sw.radius + half));
+  }
+  return box;
+}
+
 // Sorts `pairs` and `keys` (built side by side) by key and records the class ranges. Sorted
 // through a permutation, so the extra memory is 4 bytes per pair plus one copy of the larger
 // array, instead of a keyed copy of both.
@@ -56,14 +79,7 @@ void SortByKey(std::vector<Pair>& pairs, std::vector<PairKey>& keys,
     for (std::size_t i = 0; i < n; ++i) sorted[i] = pairs[order[i]];
     pairs.swap(sorted);
   }
-  ranges.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto cls = keys[i].pair_class;
-    if (ranges.empty() || ranges.back().pair_class != cls) {
-      ranges.push_back({cls, static_cast<std::int32_t>(i), static_cast<std::int32_t>(i)});
-    }
-    ranges.back().end = static_cast<std::int32_t>(i + 1);
-  }
+  MakeRanges(keys, ranges);
 }
 
 [[noreturn]] void MissingLaw(const std::vector<std::string>& names, int m1, int m2) {
@@ -96,15 +112,7 @@ void NeighborList::Build(const particles::ParticleStore& store,
   // Required boxes: union of the child spheres, enlarged by half the skin.
   clump_boxes_.resize(n_clumps);
 #pragma omp parallel for schedule(static) if (n_clumps > 2000)
-  for (int i = 0; i < n_clumps; ++i) {
-    Aabb box{Vec3::Constant(kInf), Vec3::Constant(-kInf)};
-    for (int s = store.first_sphere[i]; s < store.first_sphere[i + 1]; ++s) {
-      const auto& sw = store.sphere_world[s];
-      box.lo = box.lo.cwiseMin(sw.centre - Vec3::Constant(sw.radius + half));
-      box.hi = box.hi.cwiseMax(sw.centre + Vec3::Constant(sw.radius + half));
-    }
-    clump_boxes_[i] = box;
-  }
+  for (int i = 0; i < n_clumps; ++i) clump_boxes_[i] = ClumpBox(store, i, half);
   // Proxies move only when the required box leaves them; the ghost margin only grows.
   const std::size_t old = proxy_boxes_.size();
   proxy_boxes_.resize(n_clumps);
@@ -139,6 +147,9 @@ void NeighborList::Build(const particles::ParticleStore& store,
     }
   }
   num_proxy_updates_ += static_cast<std::int64_t>(changed.size());
+  sphere_reference_.resize(store.NumSpheres());
+  for (std::size_t s = 0; s < store.NumSpheres(); ++s)
+    sphere_reference_[s] = store.sphere_world[s].centre;
   // Clump pairs are expanded into sphere pairs within the skin as the broadphase finds them.
   // Room for a few more pairs than last time: growing by doubling would hold three times the
   // list for a moment.
@@ -149,34 +160,118 @@ void NeighborList::Build(const particles::ParticleStore& store,
   sphere_keys_.reserve(room);
   num_body_pairs_ =
       broadphase.FindPairs(proxy_boxes_, changed, ghost_margin_, [&](const BodyPair& bp) {
-        int A = bp.a, B = bp.b;
-        int image = bp.image_a - bp.image_b;
-        if (store.id[A] > store.id[B]) std::swap(A, B), image = -image;
-        const Vec3 shift = image * period_;
-        if (!clump_boxes_[A].Overlaps(clump_boxes_[B].Shifted(shift))) return;
-        const int cls = classes.Of(store.material[A], store.material[B]);
-        if (cls < 0) MissingLaw(material_names, store.material[A], store.material[B]);
-        for (int p = store.first_sphere[A]; p < store.first_sphere[A + 1]; ++p) {
-          const auto& sp = store.sphere_world[p];
-          for (int q = store.first_sphere[B]; q < store.first_sphere[B + 1]; ++q) {
-            const auto& sq = store.sphere_world[q];
-            const double reach = sp.radius + sq.radius + skin;
-            if ((sq.centre + shift - sp.centre).squaredNorm() >= reach * reach) continue;
-            PairKey key{static_cast<std::uint32_t>(cls),
-                        SphereKey(store.id[A], store.sphere_local[p]),
-                        SphereKey(store.id[B], store.sphere_local[q])};
-            sphere_keys_.push_back(key);
-            sphere_pairs_.push_back({p, q, A, B, image});
-          }
-        }
+        AddSpherePairs(store, classes, material_names, bp, sphere_pairs_, sphere_keys_);
       });
   SortByKey(sphere_pairs_, sphere_keys_, sphere_ranges_);
-
-  sphere_reference_.resize(store.NumSpheres());
-  for (std::size_t s = 0; s < store.NumSpheres(); ++s)
-    sphere_reference_[s] = store.sphere_world[s].centre;
   ++num_builds_;
   BuildGeometry(store, geometries, classes, material_names);
+}
+
+void NeighborList::AddSpherePairs(const particles::ParticleStore& store,
+                                  const PairClassTable& classes,
+                                  const std::vector<std::string>& material_names,
+                                  const BodyPair& bp, std::vector<SpherePair>& pairs,
+                                  std::vector<PairKey>& keys) const {
+  const double skin = options_.skin;
+  int A = bp.a, B = bp.b;
+  int image = bp.image_a - bp.image_b;
+  if (store.id[A] > store.id[B]) std::swap(A, B), image = -image;
+  const Vec3 shift = image * period_;
+  if (!clump_boxes_[A].Overlaps(clump_boxes_[B].Shifted(shift))) return;
+  const int cls = classes.Of(store.material[A], store.material[B]);
+  if (cls < 0) MissingLaw(material_names, store.material[A], store.material[B]);
+  // Distances between the reference centres (the current ones for a clump just re-referenced).
+  for (int p = store.first_sphere[A]; p < store.first_sphere[A + 1]; ++p) {
+    const Vec3& cp = sphere_reference_[p];
+    const double rp = store.sphere_radius[p];
+    for (int q = store.first_sphere[B]; q < store.first_sphere[B + 1]; ++q) {
+      const double reach = rp + store.sphere_radius[q] + skin;
+      if ((sphere_reference_[q] + shift - cp).squaredNorm() >= reach * reach) continue;
+      keys.push_back({static_cast<std::uint32_t>(cls),
+                      SphereKey(store.id[A], store.sphere_local[p]),
+                      SphereKey(store.id[B], store.sphere_local[q])});
+      pairs.push_back({p, q, A, B, image});
+    }
+  }
+}
+
+bool NeighborList::BuildPartial(const particles::ParticleStore& store,
+                                std::span<const geometry::Geometry> geometries,
+                                Broadphase& broadphase, const PairClassTable& classes,
+                                const std::vector<std::string>& material_names,
+                                std::span<const int> moved) {
+  const int n_clumps = static_cast<int>(store.NumClumps());
+  if (!broadphase.SupportsQueries() || sphere_reference_.size() != store.NumSpheres() ||
+      clump_boxes_.size() != static_cast<std::size_t>(n_clumps) ||
+      proxy_boxes_.size() != clump_boxes_.size()) {
+    return false;
+  }
+  const double half = 0.5 * options_.skin;
+  const Vec3 slack = Vec3::Constant(options_.proxy_slack);
+  const PeriodicAxis& per = broadphase.options().periodic;
+  // The moved clumps' new boxes, checked before anything changes: a clump that turned wider
+  // along the periodic axis than the ghosts allow for (or than the period allows) needs the
+  // full build.
+  std::vector<Aabb> boxes(moved.size());
+  for (std::size_t k = 0; k < moved.size(); ++k) {
+    boxes[k] = ClumpBox(store, moved[k], half);
+    if (per.Enabled()) {
+      const double extent = 0.5 * (boxes[k].hi[per.axis] - boxes[k].lo[per.axis]);
+      if (4 * extent >= per.Length() || extent + options_.proxy_slack > ghost_margin_) {
+        return false;
+      }
+    }
+  }
+  std::vector<char> is_moved(n_clumps, 0);
+  std::vector<int> changed;
+  for (std::size_t k = 0; k < moved.size(); ++k) {
+    const int i = moved[k];
+    is_moved[i] = 1;
+    clump_boxes_[i] = boxes[k];
+    if (!Contains(proxy_boxes_[i], boxes[k])) {
+      proxy_boxes_[i] = {boxes[k].lo - slack, boxes[k].hi + slack};
+      changed.push_back(i);
+    }
+    for (int s = store.first_sphere[i]; s < store.first_sphere[i + 1]; ++s) {
+      sphere_reference_[s] = store.sphere_world[s].centre;
+    }
+  }
+  num_proxy_updates_ += static_cast<std::int64_t>(changed.size());
+  // The moved clumps' pairs, found afresh and sorted; the others' pairs are kept as they are.
+  std::vector<SpherePair> fresh;
+  std::vector<PairKey> fresh_keys;
+  broadphase.FindPairsOf(proxy_boxes_, changed, moved, is_moved, ghost_margin_,
+                         [&](const BodyPair& bp) {
+                           AddSpherePairs(store, classes, material_names, bp, fresh, fresh_keys);
+                         });
+  std::vector<ClassRange> unused;
+  SortByKey(fresh, fresh_keys, unused);
+  std::vector<SpherePair> pairs;
+  std::vector<PairKey> keys;
+  pairs.reserve(sphere_pairs_.size() + fresh.size());
+  keys.reserve(pairs.capacity());
+  std::size_t a = 0, b = 0;
+  const std::size_t na = sphere_pairs_.size(), nb = fresh.size();
+  while (true) {
+    while (a < na && (is_moved[sphere_pairs_[a].clump_a] || is_moved[sphere_pairs_[a].clump_b])) {
+      ++a;
+    }
+    if (a == na && b == nb) break;
+    if (b == nb || (a < na && sphere_keys_[a] < fresh_keys[b])) {
+      pairs.push_back(sphere_pairs_[a]);
+      keys.push_back(sphere_keys_[a++]);
+    } else {
+      pairs.push_back(fresh[b]);
+      keys.push_back(fresh_keys[b++]);
+    }
+  }
+  sphere_pairs_.swap(pairs);
+  sphere_keys_.swap(keys);
+  MakeRanges(sphere_keys_, sphere_ranges_);
+  ++num_builds_;
+  ++num_partial_builds_;
+  BuildGeometry(store, geometries, classes, material_names);
+  return true;
 }
 
 void NeighborList::BuildGeometry(const particles::ParticleStore& store,

@@ -83,6 +83,19 @@ class NeighborList {
   void Build(const particles::ParticleStore& store, std::span<const geometry::Geometry> geometries,
              Broadphase& broadphase, const PairClassTable& classes,
              const std::vector<std::string>& material_names);
+  // Rebuilds the pairs of the clumps in `moved` (ascending indices; those with a sphere more
+  // than half the skin from its reference) and keeps every other pair: the moved clumps' spheres
+  // take their current centres as reference, and their pairs are found from Bullet's tree with
+  // the other clumps at their reference centres. Every pair that can touch before one of its
+  // spheres moves half a skin from its reference is then in the list, as after Build(); the
+  // list may also hold pairs a full build would not (they touch no sooner than those), so the
+  // forces are the same bits. Then the sphere-geometry pairs are rebuilt. Returns false, having
+  // changed nothing, when only Build() will do (sweep-and-prune, no Build() yet, or a clump
+  // grown past the periodic ghosts' margin).
+  bool BuildPartial(const particles::ParticleStore& store,
+                    std::span<const geometry::Geometry> geometries, Broadphase& broadphase,
+                    const PairClassTable& classes, const std::vector<std::string>& material_names,
+                    std::span<const int> moved);
   // Rebuilds the sphere-geometry pairs only (after a geometry moved); the clumps must be the
   // same as at the last Build().
   void BuildGeometry(const particles::ParticleStore& store,
@@ -107,6 +120,8 @@ class NeighborList {
   double skin() const { return options_.skin; }
   std::int64_t num_builds() const { return num_builds_; }
   std::int64_t num_geometry_builds() const { return num_geometry_builds_; }
+  // Builds of either kind (num_builds) and of them the partial ones.
+  std::int64_t num_partial_builds() const { return num_partial_builds_; }
   std::int64_t num_proxy_updates() const { return num_proxy_updates_; }
   std::size_t num_body_pairs() const { return num_body_pairs_; }
 
@@ -114,9 +129,13 @@ class NeighborList {
   Options options_;
   Vec3 period_ = Vec3::Zero();
   void BuildIncidence(std::size_t num_clumps);
+  // The sphere pairs of clump pair bp within the skin, from the reference centres.
+  void AddSpherePairs(const particles::ParticleStore& store, const PairClassTable& classes,
+                      const std::vector<std::string>& material_names, const BodyPair& bp,
+                      std::vector<SpherePair>& pairs, std::vector<PairKey>& keys) const;
 
   std::size_t num_body_pairs_ = 0;  // clump pairs of the last full build
-  std::vector<Aabb> clump_boxes_;   // spheres at the last full build, enlarged by skin / 2
+  std::vector<Aabb> clump_boxes_;   // spheres at their reference centres, enlarged by skin / 2
   std::vector<Aabb> proxy_boxes_;   // what the broadphase holds
   double ghost_margin_ = 0;
   std::vector<SpherePair> sphere_pairs_;
@@ -126,10 +145,11 @@ class NeighborList {
   std::vector<PairKey> geometry_keys_;
   std::vector<ClassRange> geometry_ranges_;
   Incidence incidence_;
-  std::vector<Vec3> sphere_reference_;    // sphere centres at the last build
+  std::vector<Vec3> sphere_reference_;    // sphere centres at their clump's last (re)build
   std::vector<Vec3> geometry_reference_;  // geometry positions at the last build
   std::int64_t num_builds_ = 0;
   std::int64_t num_geometry_builds_ = 0;
+  std::int64_t num_partial_builds_ = 0;
   std::int64_t num_proxy_updates_ = 0;
 };
 

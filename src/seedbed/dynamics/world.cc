@@ -155,13 +155,51 @@ void World::HandleExits() {
   log::Debug("removed ", out.size(), " clumps that left the domain at t = ", time(), " s");
 }
 
+std::vector<int> World::MovedClumps() const {
+  const auto& ref = list_.sphere_reference();
+  const int n = static_cast<int>(store_.NumClumps());
+  std::vector<int> moved;
+  if (ref.size() != store_.NumSpheres()) {
+    moved.resize(n);
+    for (int i = 0; i < n; ++i) moved[i] = i;
+    return moved;
+  }
+  // Half the trigger distance: the clumps about to trigger are re-referenced with the one that
+  // did, so rebuilds stay bunched (docs/architecture.md).
+  const double limit2 = 0.25 * 0.25 * options_.skin * options_.skin;
+  std::vector<char> flag(n, 0);
+#pragma omp parallel for schedule(static) if (n > 4000)
+  for (int i = 0; i < n; ++i) {
+    for (int s = store_.first_sphere[i]; s < store_.first_sphere[i + 1]; ++s) {
+      if ((store_.sphere_world[s].centre - ref[s]).squaredNorm() > limit2) {
+        flag[i] = 1;
+        break;
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (flag[i]) moved.push_back(i);
+  }
+  return moved;
+}
+
 void World::Rebuild(collision::NeighborList::Rebuild kind) {
   spheres_moved_ = false;
   std::vector<std::string> names;
   for (const auto& m : setup_.materials) names.push_back(m.name);
   if (kind == collision::NeighborList::Rebuild::kFull) {
-    broadphase_->SyncBodies(store_);
-    list_.Build(store_, geometries_, *broadphase_, setup_.classes, names);
+    bool partial = false;
+    if (options_.partial_rebuild && !topology_changed_) {
+      const std::vector<int> moved = MovedClumps();
+      if (4 * moved.size() <= store_.NumClumps()) {
+        partial =
+            list_.BuildPartial(store_, geometries_, *broadphase_, setup_.classes, names, moved);
+      }
+    }
+    if (!partial) {
+      broadphase_->SyncBodies(store_);
+      list_.Build(store_, geometries_, *broadphase_, setup_.classes, names);
+    }
     sphere_history_.Remap(list_.sphere_keys());
   } else {
     list_.BuildGeometry(store_, geometries_, setup_.classes, names);

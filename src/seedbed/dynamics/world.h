@@ -46,6 +46,10 @@ struct WorldOptions {
   collision::Aabb domain;            // [m]; clumps whose centre leaves it are handled by on_exit
   collision::PeriodicAxis periodic;  // at most one periodic axis
   enum class OnExit { kRemove, kError } on_exit = OnExit::kRemove;
+  // When a rebuild is due and at most a quarter of the clumps have moved a quarter of the skin,
+  // rebuild only their pairs (NeighborList::BuildPartial: the same forces, bit for bit, for
+  // less work).
+  bool partial_rebuild = true;
 };
 
 // Wall-clock seconds per stage, summed over steps (forces and narrowphase are thread-seconds
@@ -144,6 +148,9 @@ class World {
 
  private:
   void Rebuild(collision::NeighborList::Rebuild kind);
+  // Clumps with a sphere more than a quarter of the skin from its neighbour-list reference (all
+  // of them before the first build), ascending: those a partial rebuild re-references.
+  std::vector<int> MovedClumps() const;
   void HandleExits();
 
   WorldOptions options_;

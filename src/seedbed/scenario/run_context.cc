@@ -66,7 +66,8 @@ OutputOptions OutputOptions::FromConfig(const Config& node) {
 std::string OutputOptions::Base() const { return file.substr(0, file.size() - 3); }
 
 std::string RunSummary::Describe(const dynamics::StageTimes& t, double contacts_per_sphere,
-                                 double bytes_per_sphere, std::int64_t builds) const {
+                                 double bytes_per_sphere, std::int64_t builds,
+                                 std::int64_t partial_builds) const {
   const double total = t.Total() > 0 ? t.Total() : 1;
   auto pct = [&](double x) { return StrCat(static_cast<int>(std::lround(100 * x / total)), "%"); };
   char rate[64];
@@ -75,9 +76,9 @@ std::string RunSummary::Describe(const dynamics::StageTimes& t, double contacts_
                 FormatDuration(wall_s), " on ", threads, " thread", threads == 1 ? "" : "s", ": ",
                 rate, " sphere-steps/s; stages: broadphase ", pct(t.broadphase), ", narrowphase ",
                 pct(t.narrowphase), ", forces ", pct(t.forces), ", sums ", pct(t.accumulate),
-                ", integration ", pct(t.integrate), "; ", builds, " neighbour-list builds; ",
-                contacts_per_sphere, " contacts per sphere; ", static_cast<long>(bytes_per_sphere),
-                " bytes per sphere");
+                ", integration ", pct(t.integrate), "; ", builds, " neighbour-list builds (",
+                partial_builds, " partial); ", contacts_per_sphere, " contacts per sphere; ",
+                static_cast<long>(bytes_per_sphere), " bytes per sphere");
 }
 
 RunContext::RunContext(Scene& scene, const OutputOptions& output,
@@ -260,7 +261,9 @@ void RunContext::Finish(bool completed) {
                                  world.store().NumSpheres()
                            : 0;
   const auto& t = world.stage_times();
-  summary_line_ = summary_.Describe(t, contacts, bytes, world.neighbor_list().num_builds());
+  const auto& list = world.neighbor_list();
+  summary_line_ =
+      summary_.Describe(t, contacts, bytes, list.num_builds(), list.num_partial_builds());
   {
     io::Group sensors = file_->CreateGroup("sensors");
     recorder_->Write(sensors);
@@ -278,7 +281,8 @@ void RunContext::Finish(bool completed) {
     summary.SetAttribute("stage_forces_s", t.forces);
     summary.SetAttribute("stage_sums_s", t.accumulate);
     summary.SetAttribute("stage_integration_s", t.integrate);
-    summary.SetAttribute("neighbor_builds", world.neighbor_list().num_builds());
+    summary.SetAttribute("neighbor_builds", list.num_builds());
+    summary.SetAttribute("neighbor_partial_builds", list.num_partial_builds());
     summary.SetAttribute("peak_rss_bytes", static_cast<std::int64_t>(peak));
     summary.SetAttribute("bytes_per_sphere", bytes);
     summary.SetAttribute("removed_clumps", world.num_removed());

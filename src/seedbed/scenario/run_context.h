@@ -46,7 +46,8 @@ struct RunSummary {
   int threads = 1;
   double SphereStepsPerSecond() const { return wall_s > 0 ? spheres * steps / wall_s : 0; }
   std::string Describe(const dynamics::StageTimes& times, double contacts_per_sphere,
-                       double bytes_per_sphere, std::int64_t builds) const;
+                       double bytes_per_sphere, std::int64_t builds,
+                       std::int64_t partial_builds) const;
 };
 
 class RunContext {

@@ -101,6 +101,7 @@ std::unique_ptr<Scene> Scene::FromConfig(const Config& root, Particles particles
   Config collision = root.ChildOrEmpty("collision");
   wo.skin = collision.Positive("skin", 0.0015);
   wo.proxy_slack = collision.NonNegative("proxy_slack", wo.skin);
+  wo.partial_rebuild = collision.Get<bool>("partial_rebuild", true);
   wo.broadphase = collision.OneOf("broadphase", "dynamic_tree",
                                   {"sweep_and_prune", "dynamic_tree"}) == "dynamic_tree"
                       ? collision::BroadphaseAlgorithm::kDynamicTree

@@ -20,7 +20,7 @@ struct Bed {
 };
 
 // About 400 two- and three-sphere clumps dropped into a box periodic along y.
-std::unique_ptr<Bed> MakeBed() {
+std::unique_ptr<Bed> MakeBed(bool partial_rebuild = true) {
   auto bed = std::make_unique<Bed>();
   bed->model.kn = 2e3;
   bed->model.cn = 0.3;
@@ -32,6 +32,7 @@ std::unique_ptr<Bed> MakeBed() {
   o.periodic = {1, 0.0, 0.06};
   o.skin = 0.001;
   o.proxy_slack = 0.001;
+  o.partial_rebuild = partial_rebuild;
   bed->world = std::make_unique<dynamics::World>(o, testing::SingleMaterialSetup(&bed->model));
   geometry::Geometry floor = testing::FloorPlane();
   bed->world->AddGeometry(floor);
@@ -84,6 +85,29 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
   EXPECT_GT(one->world->neighbor_list().num_builds(), 1);
   EXPECT_TRUE(SameBits(one->world->store(), two->world->store()));
   EXPECT_EQ(one->world->geometries()[0].wrench.force, two->world->geometries()[0].wrench.force);
+}
+
+// Rebuilding only the pairs of the clumps that moved keeps every pair that can touch, so the
+// forces, and the motion, are those of full rebuilds to the bit, with far fewer full builds.
+TEST(Determinism, PartialRebuildsGiveTheBitsOfFullRebuilds) {
+  auto full = MakeBed(false);
+  auto partial = MakeBed(true);
+  // Falling, colliding and settling: clumps near the seam, fast and slow ones side by side.
+  for (int chunk = 0; chunk < 4; ++chunk) {
+    full->world->Run(1000);
+    partial->world->Run(1000);
+    ASSERT_TRUE(SameBits(full->world->store(), partial->world->store())) << "after " << chunk;
+  }
+  const auto& fl = full->world->neighbor_list();
+  const auto& pl = partial->world->neighbor_list();
+  ASSERT_GT(full->world->last_stats().sphere_contacts, 100) << "the bed must be in contact";
+  EXPECT_EQ(fl.num_partial_builds(), 0);
+  EXPECT_GT(pl.num_partial_builds(), 0);
+  std::printf("builds: full %lld; partial run %lld, of them %lld partial\n",
+              static_cast<long long>(fl.num_builds()), static_cast<long long>(pl.num_builds()),
+              static_cast<long long>(pl.num_partial_builds()));
+  EXPECT_EQ(full->world->geometries()[0].wrench.force,
+            partial->world->geometries()[0].wrench.force);
 }
 
 TEST(Determinism, RestartFromACheckpointContinuesBitForBit) {

@@ -152,6 +152,92 @@ TEST_P(NeighborListTest, GeometryPairsMatchBruteForceAcrossTheSeam) {
   EXPECT_EQ(list.num_builds(), 1);
 }
 
+// A partial rebuild re-references the clumps that moved half a skin and finds their pairs
+// from the tree: afterwards every sphere is within half a skin of its reference again, and
+// every pair that can touch before that changes is listed (brute force over all sphere pairs
+// and periodic images), once, in key order.
+TEST(NeighborListPartial, KeepsEveryPairThatCanTouch) {
+  const Vec3 lo(0, 0, 0), hi(0.12, 0.1, 0.08);
+  ParticleStore store = RandomClumps(600, lo, hi, 5);
+  store.UpdateSphereWorld();
+  Broadphase::Options bo;
+  bo.algorithm = BroadphaseAlgorithm::kDynamicTree;
+  bo.world = {lo, hi};
+  bo.periodic = {1, 0.0, 0.1};
+  Broadphase bp(bo);
+  bp.SyncBodies(store);
+  const double skin = 0.001, L = 0.1;
+  NeighborList list({skin, 0.001});
+  PairClassTable classes{1, {0}};
+  list.Build(store, {}, bp, classes, {"soil"});
+  Rng rng(9);
+  for (int round = 0; round < 3; ++round) {
+    // Every clump drifts by less than half a skin; every fifth jumps up to three skins (some
+    // across the seam, some beyond their proxy boxes).
+    for (std::size_t i = 0; i < store.NumClumps(); ++i) {
+      const double reach = i % 5 == 0 ? 3 * skin : 0.15 * skin;
+      store.position[i] +=
+          Vec3(rng.Uniform(-reach, reach), rng.Uniform(-reach, reach), rng.Uniform(-reach, reach));
+      if (i % 5 == 0) store.position[i].y() += (i % 10 == 0 ? 1 : 0) * 0.004;
+    }
+    store.UpdateSphereWorld();
+    std::vector<int> moved;
+    for (std::size_t i = 0; i < store.NumClumps(); ++i) {
+      bool m = false;
+      for (int s = store.first_sphere[i]; s < store.first_sphere[i + 1]; ++s) {
+        m |= (store.sphere_world[s].centre - list.sphere_reference()[s]).norm() > 0.5 * skin;
+      }
+      if (m) moved.push_back(static_cast<int>(i));
+    }
+    ASSERT_GT(moved.size(), 50u);
+    ASSERT_TRUE(list.BuildPartial(store, {}, bp, classes, {"soil"}, moved));
+    ASSERT_EQ(list.NeedsRebuild(store, {}), NeighborList::Rebuild::kNone);
+    std::set<std::tuple<int, int, int>> listed;
+    for (const auto& sp : list.sphere_pairs()) listed.insert({sp.sphere_a, sp.sphere_b, sp.image});
+    EXPECT_EQ(listed.size(), list.sphere_pairs().size()) << "duplicate pairs";
+    EXPECT_TRUE(std::is_sorted(list.sphere_keys().begin(), list.sphere_keys().end()));
+    // Pairs whose gap is less than the skin left to both spheres before they trigger again.
+    int needed = 0, missing = 0;
+    const auto& ref = list.sphere_reference();
+    for (std::size_t p = 0; p < store.NumSpheres(); ++p) {
+      for (std::size_t q = 0; q < store.NumSpheres(); ++q) {
+        const int A = store.sphere_clump[p], B = store.sphere_clump[q];
+        if (store.id[A] >= store.id[B]) continue;
+        const Vec3 d0 = store.sphere_world[q].centre - store.sphere_world[p].centre;
+        const int image = -static_cast<int>(std::lround(d0.y() / L));
+        const double gap =
+            (d0 + Vec3(0, image * L, 0)).norm() - store.sphere_radius[p] - store.sphere_radius[q];
+        const double left = skin - (store.sphere_world[p].centre - ref[p]).norm() -
+                            (store.sphere_world[q].centre - ref[q]).norm();
+        if (gap >= left) continue;
+        ++needed;
+        if (!listed.count({static_cast<int>(p), static_cast<int>(q), image})) ++missing;
+      }
+    }
+    EXPECT_GT(needed, 500);
+    EXPECT_EQ(missing, 0) << "round " << round;
+  }
+  EXPECT_EQ(list.num_partial_builds(), 3);
+  EXPECT_EQ(list.num_builds(), 4);
+}
+
+// Sweep-and-prune has no box query: the partial build declines and changes nothing.
+TEST(NeighborListPartial, SweepAndPruneDeclines) {
+  ParticleStore store = RandomClumps(50, Vec3::Zero(), Vec3(0.1, 0.1, 0.1), 3);
+  Broadphase::Options bo;
+  bo.algorithm = BroadphaseAlgorithm::kSweepAndPrune;
+  bo.world = {Vec3::Zero(), Vec3(0.1, 0.1, 0.1)};
+  Broadphase bp(bo);
+  bp.SyncBodies(store);
+  NeighborList list({0.002});
+  list.Build(store, {}, bp, PairClassTable{1, {0}}, {"soil"});
+  const auto pairs = list.sphere_keys();
+  const std::vector<int> moved = {3};
+  EXPECT_FALSE(list.BuildPartial(store, {}, bp, PairClassTable{1, {0}}, {"soil"}, moved));
+  EXPECT_EQ(list.num_builds(), 1);
+  EXPECT_EQ(list.sphere_keys(), pairs);
+}
+
 INSTANTIATE_TEST_SUITE_P(Algorithms, NeighborListTest,
                          ::testing::Values(BroadphaseAlgorithm::kSweepAndPrune,
                                            BroadphaseAlgorithm::kDynamicTree));
