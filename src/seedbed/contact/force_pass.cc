@@ -41,6 +41,15 @@ std::vector<Task> MakeTasks(const std::vector<collision::ClassRange>& ranges) {
   return tasks;
 }
 
+constexpr int kPrefetch = 8;
+
+inline void Prefetch(const particles::ParticleStore& store, const collision::SpherePair& p) {
+  __builtin_prefetch(&store.sphere_world[p.sphere_b]);
+  __builtin_prefetch(&store.velocity[p.clump_b]);
+  __builtin_prefetch(&store.angular_velocity[p.clump_b]);
+  __builtin_prefetch(&store.position[p.clump_b]);
+}
+
 // The contact of sphere pair p as a model sees it, and the lever arms of both clumps; false when
 // the spheres do not touch. The history pointer is left to the caller.
 inline bool SphereContact(const particles::ParticleStore& store, const collision::SpherePair& p,
@@ -154,6 +163,9 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
       const auto t0 = Clock::now();
       int n = 0;
       for (std::int32_t k = task.begin; k < task.end; ++k) {
+        // Sphere b and its clump lie anywhere in the arrays (pairs run in the order of sphere a):
+        // ask for them a few pairs ahead.
+        if (k + kPrefetch < task.end) Prefetch(store, pairs[k + kPrefetch]);
         ContactState& s = blk.states[n];
         if (!SphereContact(store, pairs[k], period, dt, s, blk.arm_a[n], blk.arm_b[n])) {
           // Results of a pair not touching last step are zero already.
