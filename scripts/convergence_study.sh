@@ -25,6 +25,12 @@ declare -A variants=(
   [base_dt2]="--set time_step.steps_per_contact=40"
   [base_dt_rayleigh]="--set time_step.steps_per_contact=10"
   [base_seed2]="--set seed=2"
+  [base_probe_dt]="--set probes.time_step=probe_speed"
+  [shallow_probe_dt]="$shallow --set probes.time_step=probe_speed"
+  [shallow_long_probe_dt]="$shallow --set bed.length_m=1.2 --set probes.time_step=probe_speed"
+  # The same pass with the roller starting 1 um further back: another realisation of the
+  # chaotic pass, which measures the scatter of Fn0 and SC at fixed settings.
+  [base_approach1um]="--set roller.approach_m=0.020001"
   [deep]="--set bed.depth_m=0.4"
   [base_p19]="$p19"
   [shallow_p19]="$shallow $p19"
@@ -34,7 +40,9 @@ declare -A variants=(
   [shallow_wide2_p19]="$shallow $p19 --set bed.width_m=0.14"
 )
 # The bed of each variant (the probes and the time step of a pass do not change the bed).
-declare -A bed_of=([base_p19]=base [base_dt2]=base [base_dt_rayleigh]=base [shallow_p19]=shallow [shallow_dt2_p19]=shallow
+declare -A bed_of=([base_p19]=base [base_dt2]=base [base_dt_rayleigh]=base [base_probe_dt]=base
+                   [base_approach1um]=base [shallow_probe_dt]=shallow
+                   [shallow_long_probe_dt]=shallow_long [shallow_p19]=shallow [shallow_dt2_p19]=shallow
                    [shallow_seed2_p19]=shallow_seed2 [shallow_wide_p19]=shallow_wide
                    [shallow_wide2_p19]=shallow_wide2)
 done_pass() {
@@ -42,7 +50,7 @@ done_pass() {
 }
 all="shallow shallow_p19 shallow_dt2_p19 base base_p19 shallow_seed2_p19 shallow_wide_p19"
 all="$all shallow_wide2 shallow_wide2_p19 shallow_long base_dt2 base_dt_rayleigh"
-all="$all deep base_seed2"
+all="$all base_probe_dt shallow_probe_dt shallow_long_probe_dt base_approach1um deep base_seed2"
 for name in ${VARIANTS:-$all}; do
   bed="$out/${bed_of[$name]:-$name}.bed.h5"
   resume=""
