@@ -23,6 +23,7 @@ declare -A variants=(
   [shallow_wide2]="$shallow --set bed.width_m=0.14"
   [shallow_long]="$shallow --set bed.length_m=1.2"
   [base_dt2]="--set time_step.steps_per_contact=40"
+  [base_dt4]="--set time_step.steps_per_contact=80"
   [base_dt_rayleigh]="--set time_step.steps_per_contact=10"
   [base_seed2]="--set seed=2"
   [base_probe_dt]="--set probes.time_step=probe_speed"
@@ -40,7 +41,7 @@ declare -A variants=(
   [shallow_wide2_p19]="$shallow $p19 --set bed.width_m=0.14"
 )
 # The bed of each variant (the probes and the time step of a pass do not change the bed).
-declare -A bed_of=([base_p19]=base [base_dt2]=base [base_dt_rayleigh]=base [base_probe_dt]=base
+declare -A bed_of=([base_p19]=base [base_dt2]=base [base_dt4]=base [base_dt_rayleigh]=base [base_probe_dt]=base
                    [base_approach1um]=base [shallow_probe_dt]=shallow
                    [shallow_long_probe_dt]=shallow_long [shallow_p19]=shallow [shallow_dt2_p19]=shallow
                    [shallow_seed2_p19]=shallow_seed2 [shallow_wide_p19]=shallow_wide

@@ -8,7 +8,7 @@ import sys
 import h5py
 
 out = sys.argv[1] if len(sys.argv) > 1 else "out/convergence"
-names = ["base", "base_approach1um", "base_probe_dt", "base_dt_rayleigh", "base_dt2",
+names = ["base", "base_approach1um", "base_probe_dt", "base_dt_rayleigh", "base_dt2", "base_dt4",
          "base_seed2", "deep",
          "shallow", "shallow_probe_dt", "shallow_long_probe_dt", "shallow_wide2", "shallow_long",
          "base_p19", "shallow_p19",
