@@ -275,6 +275,11 @@ std::size_t Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const i
   return found;
 }
 
+std::size_t Broadphase::NumCachedPairs() const {
+  return static_cast<std::size_t>(
+      impl_->broadphase->getOverlappingPairCache()->getNumOverlappingPairs());
+}
+
 bool Broadphase::SupportsQueries() const {
   return impl_->options.algorithm == BroadphaseAlgorithm::kDynamicTree;
 }

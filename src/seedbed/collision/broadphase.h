@@ -90,6 +90,9 @@ class Broadphase {
                           double ghost_margin, const std::function<void(const BodyPair&)>& visit);
   // Whether FindPairsOf is available (sweep-and-prune has no fast box query).
   bool SupportsQueries() const;
+  // Pairs in Bullet's overlapping-pair cache. Moving a proxy adds its new pairs to it, and only
+  // FindPairs drops the stale ones, so between FindPairs calls it grows.
+  std::size_t NumCachedPairs() const;
 
   // Number of ghost proxies after the last FindPairs.
   int NumGhosts() const;

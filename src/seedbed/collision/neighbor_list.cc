@@ -163,6 +163,7 @@ void NeighborList::Build(const particles::ParticleStore& store,
         AddSpherePairs(store, classes, material_names, bp, sphere_pairs_, sphere_keys_);
       });
   SortByKey(sphere_pairs_, sphere_keys_, sphere_ranges_);
+  cached_pairs_at_build_ = broadphase.NumCachedPairs();
   ++num_builds_;
   BuildGeometry(store, geometries, classes, material_names);
 }
@@ -204,6 +205,11 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
   if (!broadphase.SupportsQueries() || sphere_reference_.size() != store.NumSpheres() ||
       clump_boxes_.size() != static_cast<std::size_t>(n_clumps) ||
       proxy_boxes_.size() != clump_boxes_.size()) {
+    return false;
+  }
+  // Bullet's pair cache keeps the pairs of moved proxies until a full build drops the stale
+  // ones: bound it to half as much again as after the last full build.
+  if (broadphase.NumCachedPairs() > cached_pairs_at_build_ + cached_pairs_at_build_ / 2 + 1024) {
     return false;
   }
   const double half = 0.5 * options_.skin;

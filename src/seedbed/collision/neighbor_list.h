@@ -90,8 +90,9 @@ class NeighborList {
   // spheres moves half a skin from its reference is then in the list, as after Build(); the
   // list may also hold pairs a full build would not (they touch no sooner than those), so the
   // forces are the same bits. Then the sphere-geometry pairs are rebuilt. Returns false, having
-  // changed nothing, when only Build() will do (sweep-and-prune, no Build() yet, or a clump
-  // grown past the periodic ghosts' margin).
+  // changed nothing, when only Build() will do (sweep-and-prune, no Build() yet, a clump grown
+  // past the periodic ghosts' margin, or Bullet's pair cache grown by half since the last
+  // Build(): only a full build drops its stale pairs).
   bool BuildPartial(const particles::ParticleStore& store,
                     std::span<const geometry::Geometry> geometries, Broadphase& broadphase,
                     const PairClassTable& classes, const std::vector<std::string>& material_names,
@@ -134,9 +135,10 @@ class NeighborList {
                       const std::vector<std::string>& material_names, const BodyPair& bp,
                       std::vector<SpherePair>& pairs, std::vector<PairKey>& keys) const;
 
-  std::size_t num_body_pairs_ = 0;  // clump pairs of the last full build
-  std::vector<Aabb> clump_boxes_;   // spheres at their reference centres, enlarged by skin / 2
-  std::vector<Aabb> proxy_boxes_;   // what the broadphase holds
+  std::size_t num_body_pairs_ = 0;         // clump pairs of the last full build
+  std::size_t cached_pairs_at_build_ = 0;  // Bullet's pair cache after the last full build
+  std::vector<Aabb> clump_boxes_;  // spheres at their reference centres, enlarged by skin / 2
+  std::vector<Aabb> proxy_boxes_;  // what the broadphase holds
   double ghost_margin_ = 0;
   std::vector<SpherePair> sphere_pairs_;
   std::vector<PairKey> sphere_keys_;

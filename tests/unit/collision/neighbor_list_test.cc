@@ -221,6 +221,46 @@ TEST(NeighborListPartial, KeepsEveryPairThatCanTouch) {
   EXPECT_EQ(list.num_builds(), 4);
 }
 
+// Moved proxies add their pairs to Bullet's pair cache, and only a full build drops the stale
+// ones: after enough partial rebuilds the cache has grown by half and the next one declines, so
+// the cache stays bounded however long partial rebuilds go on.
+TEST(NeighborListPartial, BulletsPairCacheStaysBounded) {
+  const Vec3 lo(0, 0, 0), hi(0.12, 0.1, 0.08);
+  ParticleStore store = RandomClumps(600, lo, hi, 13);
+  store.UpdateSphereWorld();
+  Broadphase::Options bo;
+  bo.algorithm = BroadphaseAlgorithm::kDynamicTree;
+  bo.world = {lo, hi};
+  bo.periodic = {1, 0.0, 0.1};
+  Broadphase bp(bo);
+  bp.SyncBodies(store);
+  const double skin = 0.001;
+  NeighborList list({skin, 0.001});
+  PairClassTable classes{1, {0}};
+  list.Build(store, {}, bp, classes, {"soil"});
+  const std::size_t after_build = bp.NumCachedPairs();
+  Rng rng(21);
+  int declined = 0;
+  std::size_t largest = 0;
+  for (int round = 0; round < 60; ++round) {
+    // A tenth of the clumps wander off by a few millimetres each round.
+    std::vector<int> moved;
+    for (std::size_t i = round % 10; i < store.NumClumps(); i += 10) {
+      store.position[i] +=
+          Vec3(rng.Uniform(-0.004, 0.004), rng.Uniform(-0.004, 0.004), rng.Uniform(-0.004, 0.004));
+      moved.push_back(static_cast<int>(i));
+    }
+    store.UpdateSphereWorld();
+    if (!list.BuildPartial(store, {}, bp, classes, {"soil"}, moved)) {
+      ++declined;
+      list.Build(store, {}, bp, classes, {"soil"});
+    }
+    largest = std::max(largest, bp.NumCachedPairs());
+  }
+  EXPECT_GT(declined, 0);
+  EXPECT_LT(largest, 2 * after_build + 2048);
+}
+
 // Sweep-and-prune has no box query: the partial build declines and changes nothing.
 TEST(NeighborListPartial, SweepAndPruneDeclines) {
   ParticleStore store = RandomClumps(50, Vec3::Zero(), Vec3(0.1, 0.1, 0.1), 3);
