@@ -8,12 +8,13 @@
 // against the clump boxes directly. All pairs are sorted by PairKey. Between rebuilds the lists
 // are reused and only exact overlaps are recomputed.
 //
-// NeedsRebuild() says kFull when some sphere has moved more than half the skin since the last
-// full build, and kGeometry when only some geometry has moved more than half the skin since the
-// last geometry build (a moving roller then costs a scan of the clump boxes, not a broadphase
-// update): exactly when a pair outside the lists could have come into contact. Candidate
-// distances are measured from the sphere positions of the last full build, which every sphere
-// stays within half a skin of until the next one.
+// NeedsRebuild() says kFull when some sphere has moved more than half the skin from its
+// reference centre (where it was when its clump's pairs were last found: at the last Build(), or
+// at a BuildPartial() that took its clump in), and kGeometry when only some geometry has moved
+// more than half the skin since the last geometry build (a moving roller then costs a scan of
+// the clump boxes, not a broadphase update): exactly when a pair outside the lists could have
+// come into contact. Candidate distances are measured between reference centres, which every
+// sphere stays within half a skin of until its clump is taken in again.
 //
 // Positions are never wrapped: a pair stores the periodic image of b relative to a, and the
 // separation is d = x_b - x_a + image * period (sphere-geometry: x_sphere + image * period is
