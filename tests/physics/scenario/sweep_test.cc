@@ -20,6 +20,7 @@
 #include "seedbed/core/error.h"
 #include "seedbed/core/version.h"
 #include "seedbed/io/h5.h"
+#include "tests/fixtures/expect_error.h"
 #include "tests/fixtures/tiny_compaction.h"
 #include "tests/unit/io/temp_dir.h"
 
@@ -63,16 +64,6 @@ const std::vector<std::string> kBedAttributes = {
 const std::vector<std::string> kSummary = {"points",   "done",  "failed", "pending",
                                            "complete", "ranks", "jobs",   "threads_per_point",
                                            "wall_s",   "line"};
-
-#define EXPECT_ERROR(stmt, text)                                                  \
-  do {                                                                            \
-    try {                                                                         \
-      stmt;                                                                       \
-      ADD_FAILURE() << "no error thrown";                                         \
-    } catch (const Error& e) {                                                    \
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what(); \
-    }                                                                             \
-  } while (false)
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);

@@ -37,21 +37,26 @@ ParticleStore RandomClumps(int n, const Vec3& lo, const Vec3& hi, std::uint64_t 
   return store;
 }
 
+// The box of the periodic tests: 0.12 x 0.1 x 0.08 m, periodic along y with L = 0.1 m.
+const Vec3 kLo(0, 0, 0), kHi(0.12, 0.1, 0.08);
+Broadphase::Options PeriodicBox(BroadphaseAlgorithm algorithm) {
+  Broadphase::Options bo;
+  bo.algorithm = algorithm;
+  bo.world = {kLo, kHi};
+  bo.periodic = {1, 0.0, 0.1};
+  return bo;
+}
+
 class NeighborListTest : public ::testing::TestWithParam<BroadphaseAlgorithm> {};
 
 TEST_P(NeighborListTest, MatchesBruteForceWithPeriodicImages) {
-  const Vec3 lo(0, 0, 0), hi(0.12, 0.1, 0.08);
-  ParticleStore store = RandomClumps(600, lo, hi, 7);
+  ParticleStore store = RandomClumps(600, kLo, kHi, 7);
   // Push some clumps across the seam in unwrapped coordinates.
   for (std::size_t i = 0; i < store.NumClumps(); i += 7)
     store.position[i].y() += 0.1 * (i % 3 ? 1 : -2);
   store.UpdateSphereWorld();
 
-  Broadphase::Options bo;
-  bo.algorithm = GetParam();
-  bo.world = {lo, hi};
-  bo.periodic = {1, 0.0, 0.1};
-  Broadphase bp(bo);
+  Broadphase bp(PeriodicBox(GetParam()));
   bp.SyncBodies(store);
   const double skin = 0.001;
   NeighborList list({skin});
@@ -104,8 +109,7 @@ TEST_P(NeighborListTest, RebuildTriggerFollowsHalfSkin) {
 
 TEST_P(NeighborListTest, GeometryPairsMatchBruteForceAcrossTheSeam) {
   // A plane, a roller spanning the periodic axis and a probe straddling the seam.
-  const Vec3 lo(0, 0, 0), hi(0.12, 0.1, 0.08);
-  ParticleStore store = RandomClumps(500, lo, hi, 11);
+  ParticleStore store = RandomClumps(500, kLo, kHi, 11);
   store.UpdateSphereWorld();
   std::vector<geometry::Geometry> geoms(3);
   geoms[0].shape = geometry::Shape::Plane();
@@ -115,11 +119,7 @@ TEST_P(NeighborListTest, GeometryPairsMatchBruteForceAcrossTheSeam) {
   geoms[1].position = Vec3(0.06, 0, 0.09);
   geoms[2].shape = geometry::Shape::ConeProbe(0.006, 30 * kPi / 180, 0.05);
   geoms[2].position = Vec3(0.05, 0.099, 0.02);
-  Broadphase::Options bo;
-  bo.algorithm = GetParam();
-  bo.world = {lo, hi};
-  bo.periodic = {1, 0.0, 0.1};
-  Broadphase bp(bo);
+  Broadphase bp(PeriodicBox(GetParam()));
   bp.SyncBodies(store);
   const double skin = 0.001;
   NeighborList list({skin, 0.002});
@@ -157,14 +157,9 @@ TEST_P(NeighborListTest, GeometryPairsMatchBruteForceAcrossTheSeam) {
 // every pair that can touch before that changes is listed (brute force over all sphere pairs
 // and periodic images), once, in key order.
 TEST(NeighborListPartial, KeepsEveryPairThatCanTouch) {
-  const Vec3 lo(0, 0, 0), hi(0.12, 0.1, 0.08);
-  ParticleStore store = RandomClumps(600, lo, hi, 5);
+  ParticleStore store = RandomClumps(600, kLo, kHi, 5);
   store.UpdateSphereWorld();
-  Broadphase::Options bo;
-  bo.algorithm = BroadphaseAlgorithm::kDynamicTree;
-  bo.world = {lo, hi};
-  bo.periodic = {1, 0.0, 0.1};
-  Broadphase bp(bo);
+  Broadphase bp(PeriodicBox(BroadphaseAlgorithm::kDynamicTree));
   bp.SyncBodies(store);
   const double skin = 0.001, L = 0.1;
   NeighborList list({skin, 0.001});
@@ -225,14 +220,9 @@ TEST(NeighborListPartial, KeepsEveryPairThatCanTouch) {
 // ones: after enough partial rebuilds the cache has grown by half and the next one declines, so
 // the cache stays bounded however long partial rebuilds go on.
 TEST(NeighborListPartial, BulletsPairCacheStaysBounded) {
-  const Vec3 lo(0, 0, 0), hi(0.12, 0.1, 0.08);
-  ParticleStore store = RandomClumps(600, lo, hi, 13);
+  ParticleStore store = RandomClumps(600, kLo, kHi, 13);
   store.UpdateSphereWorld();
-  Broadphase::Options bo;
-  bo.algorithm = BroadphaseAlgorithm::kDynamicTree;
-  bo.world = {lo, hi};
-  bo.periodic = {1, 0.0, 0.1};
-  Broadphase bp(bo);
+  Broadphase bp(PeriodicBox(BroadphaseAlgorithm::kDynamicTree));
   bp.SyncBodies(store);
   const double skin = 0.001;
   NeighborList list({skin, 0.001});
@@ -258,7 +248,9 @@ TEST(NeighborListPartial, BulletsPairCacheStaysBounded) {
     largest = std::max(largest, bp.NumCachedPairs());
   }
   EXPECT_GT(declined, 0);
-  EXPECT_LT(largest, 2 * after_build + 2048);
+  // The bound plus what one round adds (without it the cache reaches about 1.9 times its size
+  // after a full build in these 60 rounds).
+  EXPECT_LT(largest, after_build * 8 / 5 + 1024) << "after a full build: " << after_build;
 }
 
 // Sweep-and-prune has no box query: the partial build declines and changes nothing.

@@ -9,19 +9,10 @@
 #include <vector>
 
 #include "seedbed/core/error.h"
+#include "tests/fixtures/expect_error.h"
 
 namespace seedbed::scenario {
 namespace {
-
-#define EXPECT_ERROR(stmt, text)                                                  \
-  do {                                                                            \
-    try {                                                                         \
-      stmt;                                                                       \
-      ADD_FAILURE() << "no error thrown";                                         \
-    } catch (const Error& e) {                                                    \
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what(); \
-    }                                                                             \
-  } while (false)
 
 // Standard error of the mean of n samples, over many independent records.
 struct Coverage {

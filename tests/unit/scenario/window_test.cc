@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "seedbed/core/error.h"
+#include "tests/fixtures/expect_error.h"
 
 namespace seedbed::scenario {
 namespace {
@@ -40,16 +41,6 @@ Signal Trapezoid(double t0, double t1, double t2, double t3, double level, doubl
   }
   return s;
 }
-
-#define EXPECT_ERROR(stmt, text)                                                  \
-  do {                                                                            \
-    try {                                                                         \
-      stmt;                                                                       \
-      ADD_FAILURE() << "no error thrown";                                         \
-    } catch (const Error& e) {                                                    \
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what(); \
-    }                                                                             \
-  } while (false)
 
 TEST(ContactWindow, RampsAndNoisyPlateauGiveTheKnownWindow) {
   const Signal s = Trapezoid(0.5, 0.8, 2.2, 2.5, 1000, 30);
