@@ -96,8 +96,20 @@ SweepFit FitSweep(const Sweep& sweep, const FitOptions& options) {
                          exp_fit(ExponentialSign::kPositive))) {
       out.fn0_vs_depth.push_back({speed, std::move(*f)});
     }
-    if (auto f = attempt("sc_vs_depth", speed, CurveModel::kExponential, sc, "SC(h)" + at,
-                         exp_fit(ExponentialSign::kNegative))) {
+    // SC is the noisy measurement (a few probes per pass): an SC(h) that the data of one speed do
+    // not determine (e.g. already saturated at the smallest depth) is skipped with the reason,
+    // like SC(Fn0) below, instead of failing the fits of the other speeds and relations.
+    auto sc_fit = [&](const CurveData& d, const std::string& label) -> std::optional<CurveFit> {
+      try {
+        return FitExponential(d, ExponentialSign::kNegative, label, options);
+      } catch (const Error& e) {
+        log::Warning(sweep.origin, ": ", label, " skipped: ", e.what());
+        out.skipped.push_back({"sc_vs_depth", speed, e.what()});
+        return std::nullopt;
+      }
+    };
+    if (auto f =
+            attempt("sc_vs_depth", speed, CurveModel::kExponential, sc, "SC(h)" + at, sc_fit)) {
       out.sc_vs_depth.push_back({speed, std::move(*f)});
     }
   }

@@ -8,9 +8,10 @@
 //
 // A group with too few points for its form (fewer than parameters + 1, or too few distinct
 // values; e.g. Fn0(v) at a depth run at only two speeds) is skipped: it is listed in `skipped`
-// with the reason and logged as a warning. Every other problem (non-finite values, data the form
-// cannot follow, a failed solve, a singular covariance) throws seedbed::Error naming the fit, and
-// so does a sweep in which nothing at all can be fitted.
+// with the reason and logged as a warning. So is an SC relation (SC(h) of one speed, SC(Fn0)) that
+// its data do not determine: SC is the noisy measurement. Every other problem (non-finite values,
+// Fn0 data the form cannot follow, a failed solve, a singular covariance) throws seedbed::Error
+// naming the fit, and so does a sweep in which nothing at all can be fitted.
 #pragma once
 
 #include <optional>

@@ -145,6 +145,27 @@ TEST(SweepFit, GroupsWithTooFewPointsAreSkippedAndListed) {
   EXPECT_EQ(fit.sc_vs_fn0->n_points, 24);
 }
 
+TEST(SweepFit, AnSCOfOneSpeedTheDataDoNotDetermineIsSkippedWithItsReason) {
+  // SC at 1.0 m/s already saturated at the smallest depth (as the few probes of a small sweep
+  // can measure): its rate is not determined. That SC(h) is skipped and listed with the reason;
+  // the other speeds, Fn0 and SC(Fn0) are fitted as before.
+  Sweep sweep = PaperSweep();
+  for (std::size_t i = 0; i < sweep.Size(); ++i) {
+    if (sweep.speed_mps[i] == 1.0 && sweep.depth_mm[i] > 0) sweep.sc_kPa[i] = 300;
+  }
+  const SweepFit fit = FitSweep(sweep);
+  ASSERT_EQ(fit.sc_vs_depth.size(), 2u);
+  EXPECT_EQ(fit.sc_vs_depth[0].key, 0.6);
+  EXPECT_EQ(fit.sc_vs_depth[1].key, 1.4);
+  EXPECT_EQ(fit.fn0_vs_depth.size(), 3u);
+  ASSERT_EQ(fit.skipped.size(), 1u);
+  EXPECT_EQ(fit.skipped[0].family, "sc_vs_depth");
+  EXPECT_EQ(fit.skipped[0].key, 1.0);
+  EXPECT_NE(fit.skipped[0].reason.find("b is not determined"), std::string::npos)
+      << fit.skipped[0].reason;
+  // Fn0 data the form cannot follow still stop the fit (SweepFit.ProblemsNameTheFitOrTheRow).
+}
+
 TEST(SweepFit, ProblemsNameTheFitOrTheRow) {
   Sweep sweep = PaperSweep();
   // Fn0 falling with depth at 1.0 m/s.
