@@ -6,12 +6,14 @@
 //   2. damping   viscous normal (and tangential) damping from the restitution: edem or linear;
 //   3. tangential incremental spring with its stiffness law (mindlin, linear, eepa), damping and
 //                Coulomb limit mu * load (plugins/granular/tangential_kernel.h);
-//   4. rolling   constant directional torque from |f_hys| (constant_torque).
+//   4. rolling   constant directional torque from |f_hys| (constant_torque): its magnitude per
+//                body, which the engine applies against the body's spin.
 //
-// The force on b is (f_hys - c_n v_n) n + f_t; the torques are the rolling torques only (the
-// pipeline adds the lever arms). Templated on the scalar T; the normal law is a template parameter
-// and the other slots are enums fixed at creation, so the per-contact loop has no virtual call.
-// Which combinations are allowed is decided when the model is created (granular_model.cc).
+// The force on b is (f_hys - c_n v_n) n + f_t; the model has no torques of its own besides the
+// rolling resistance (the pipeline adds the lever arms). Templated on the scalar T; the normal law
+// is a template parameter and the other slots are enums fixed at creation, so the per-contact loop
+// has no virtual call. Which combinations are allowed is decided when the model is created
+// (granular_model.cc).
 //
 // History layout: [normal law's doubles (eepa: EepaHistory)] [tangential spring, 3 doubles].
 #pragma once
@@ -95,11 +97,11 @@ struct ContactInput {
 
 template <class T>
 struct ContactOutput {
-  Vec3T<T> force = Vec3T<T>::Zero();     // on b [N]
-  Vec3T<T> torque_a = Vec3T<T>::Zero();  // rolling torque on a [N m]
-  Vec3T<T> torque_b = Vec3T<T>::Zero();  // rolling torque on b [N m]
-  int branch = 0;                        // the normal law's branch (eepa), else 0
-  bool sliding = false;                  // the tangential spring is at the Coulomb limit
+  Vec3T<T> force = Vec3T<T>::Zero();  // on b [N]
+  T rolling_a{};                      // rolling resistance on a, mu_r |f_hys| R_a [N m]
+  T rolling_b{};                      // rolling resistance on b, mu_r |f_hys| R_b [N m]
+  int branch = 0;                     // the normal law's branch (eepa), else 0
+  bool sliding = false;               // the tangential spring is at the Coulomb limit
 };
 
 // One contact. `State` is ContactState (T = double) or ContactInput<T>; `history` holds
@@ -195,9 +197,8 @@ ContactOutput<T> EvaluateGranular(const GranularParams<T>& p, const State& c, T*
 
   // 4. Rolling resistance.
   if (p.rolling == RollingLaw::kConstantTorque) {
-    const T magnitude = p.rolling_friction * abs(f_hys);
-    out.torque_a = ConstantRollingTorque(T(magnitude * c.arm_a), Vec3T<T>(c.omega_a));
-    out.torque_b = ConstantRollingTorque(T(magnitude * c.arm_b), Vec3T<T>(c.omega_b));
+    out.rolling_a = RollingResistance(p.rolling_friction, f_hys, T(c.arm_a));
+    out.rolling_b = RollingResistance(p.rolling_friction, f_hys, T(c.arm_b));
   }
   return out;
 }

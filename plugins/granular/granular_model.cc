@@ -78,7 +78,7 @@ void GranularModel::EvaluateAs(std::span<const ContactState> contacts,
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const ContactState& c = contacts[i];
     const kernel::ContactOutput<double> out = kernel::EvaluateGranular<N>(params_, c, c.history);
-    results[i] = {out.force, out.torque_a, out.torque_b, out.branch};
+    results[i] = {out.force, Vec3::Zero(), Vec3::Zero(), out.rolling_a, out.rolling_b, out.branch};
   }
 }
 

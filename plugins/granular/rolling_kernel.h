@@ -3,11 +3,10 @@
 //
 //   tau_i = -mu_r |f_hys| R_i omega_i / |omega_i|
 //
-// R_i is the distance from the contact point to body i's centre of mass, omega_i its angular
-// velocity. The torque is constant in magnitude and switches direction with omega; for
-// |omega_i| <= kRollingOmegaGuard it is zero (the direction is undefined). A body whose spin
-// decays to zero under this torque will, within one step, chatter about omega = 0 with an amplitude
-// of mu_r |f_hys| R_i dt / I_i, as in EDEM.
+// R_i is the distance from the contact point to body i's centre of mass. The kernel gives the
+// magnitude mu_r |f_hys| R_i of each body's share (ContactResult::rolling_a, rolling_b); the
+// engine adds up the shares of a body and applies them against its spin, implicitly and never
+// reversing it within a step (src/seedbed/dynamics/rolling_resistance.h).
 #pragma once
 
 #include <cmath>
@@ -16,15 +15,11 @@
 
 namespace seedbed::contact::kernel {
 
-inline constexpr double kRollingOmegaGuard = 1e-12;  // [rad/s]
-
-// magnitude: mu_r |f_hys| R_i [N m]; omega: angular velocity of the body [rad/s].
+// mu_r |f_hys| R [N m]; rolling_friction: mu_r; load: f_hys [N]; arm: R [m].
 template <class T>
-Vec3T<T> ConstantRollingTorque(const T& magnitude, const Vec3T<T>& omega) {
-  using std::sqrt;
-  const T w2 = omega.squaredNorm();
-  if (!(w2 > T(kRollingOmegaGuard * kRollingOmegaGuard))) return Vec3T<T>::Zero();
-  return omega * (-magnitude / sqrt(w2));
+T RollingResistance(const T& rolling_friction, const T& load, const T& arm) {
+  using std::abs;
+  return rolling_friction * abs(load) * arm;
 }
 
 }  // namespace seedbed::contact::kernel

@@ -48,6 +48,8 @@ class WaltonBraun final : public ContactModel {
       r.force = NormalForce(k1_, k2_, c.overlap, c.history[0], r.branch) * c.normal;
       r.torque_a.setZero();
       r.torque_b.setZero();
+      r.rolling_a = 0;
+      r.rolling_b = 0;
     }
   }
 

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <ostream>
 
+#include "seedbed/dynamics/rolling_resistance.h"
 #include "seedbed/io/csv.h"
 
 extern char** environ;
@@ -254,10 +255,20 @@ ImpactResult RunImpact(const SingleContact& setup, double speed, double angle_de
       sample.tangential_force = r.force.dot(t_dir);
       sample.branch = BranchName(*setup.model, r.branch);
       a.v -= r.force / a.m * dt;
-      a.w += ((point - a.x).cross(-r.force) + r.torque_a) / a.inertia * dt;
+      // The torques kick the spin; then the rolling resistance acts against it, as in a step
+      // of the engine (dynamics/rolling_resistance.h).
+      const auto spin = [dt](Body& body, const Vec3& torque, double rolling) {
+        body.w += torque / body.inertia * dt;
+        if (!(rolling > 0)) return;
+        Vec3 l = body.inertia * body.w;
+        dynamics::ApplyRollingResistance(rolling, Quat::Identity(),
+                                         Vec3::Constant(1 / body.inertia), dt, l);
+        body.w = l / body.inertia;
+      };
+      spin(a, (point - a.x).cross(-r.force) + r.torque_a, r.rolling_a);
       if (!plane) {
         b.v += r.force / b.m * dt;
-        b.w += ((point - b.x).cross(r.force) + r.torque_b) / b.inertia * dt;
+        spin(b, (point - b.x).cross(r.force) + r.torque_b, r.rolling_b);
       }
       res.peak_force = std::max(res.peak_force, sample.normal_force);
       res.max_overlap = std::max(res.max_overlap, c.overlap);

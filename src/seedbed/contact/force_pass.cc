@@ -11,6 +11,8 @@ void PairForces::Reset(std::size_t n, bool with_power) {
   force.assign(n, Vec3::Zero());
   torque_a.assign(n, Vec3::Zero());
   torque_b.assign(n, Vec3::Zero());
+  rolling_a.assign(n, 0.0);
+  rolling_b.assign(with_power ? 0 : n, 0.0);  // geometry pairs (with power) need no rolling_b
   power.assign(with_power ? n : 0, 0.0);
 }
 
@@ -174,6 +176,8 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
             sphere_forces.force[k].setZero();
             sphere_forces.torque_a[k].setZero();
             sphere_forces.torque_b[k].setZero();
+            sphere_forces.rolling_a[k] = 0;
+            sphere_forces.rolling_b[k] = 0;
           }
           continue;
         }
@@ -195,6 +199,8 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         sphere_forces.force[k] = f;
         sphere_forces.torque_a[k] = blk.results[j].torque_a - blk.arm_a[j].cross(f);
         sphere_forces.torque_b[k] = blk.results[j].torque_b + blk.arm_b[j].cross(f);
+        sphere_forces.rolling_a[k] = blk.results[j].rolling_a;
+        sphere_forces.rolling_b[k] = blk.results[j].rolling_b;
       }
       n_contacts += n;
     }
@@ -214,6 +220,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
             geometry_forces.force[k].setZero();
             geometry_forces.torque_a[k].setZero();
             geometry_forces.torque_b[k].setZero();
+            geometry_forces.rolling_a[k] = 0;
             geometry_forces.power[k] = 0;
           }
           continue;
@@ -237,6 +244,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         geometry_forces.force[k] = f;
         geometry_forces.torque_a[k] = blk.results[j].torque_a - blk.arm_a[j].cross(f);
         geometry_forces.torque_b[k] = blk.results[j].torque_b + blk.arm_b[j].cross(f);
+        geometry_forces.rolling_a[k] = blk.results[j].rolling_a;
         // The particle receives -f at the contact point, which moves with the geometry surface.
         geometry_forces.power[k] = -f.dot(g.SurfaceVelocity(g.position + blk.arm_b[j]));
       }

@@ -3,7 +3,8 @@
 //
 // Work is split into fixed blocks of pairs; each block gathers its touching contacts into a
 // ContactState buffer, calls the class's model once, and writes the per-pair results (force on
-// b, torque on a about its centre of mass, torque on b) into arrays indexed by pair. Nothing is
+// b, torque on a about its centre of mass, torque on b, the rolling resistance on a and b) into
+// arrays indexed by pair. Nothing is
 // summed here: the per-clump sums happen afterwards in pair order, so results are the same bits
 // for any number of threads.
 //
@@ -24,11 +25,13 @@ namespace seedbed::contact {
 
 // Results per pair.
 struct PairForces {
-  std::vector<Vec3> force;       // on side b (sphere pair) or on the geometry [N]
-  std::vector<Vec3> torque_a;    // on the clump of side a / the sphere's clump, about its COM [N m]
-  std::vector<Vec3> torque_b;    // on the clump of side b / on the geometry about its position
-  std::vector<double> power;     // geometry pairs: power the geometry delivers to the particle [W]
-  std::int64_t generation = -1;  // neighbour-list builds these results belong to
+  std::vector<Vec3> force;     // on side b (sphere pair) or on the geometry [N]
+  std::vector<Vec3> torque_a;  // on the clump of side a / the sphere's clump, about its COM [N m]
+  std::vector<Vec3> torque_b;  // on the clump of side b / on the geometry about its position
+  std::vector<double> rolling_a;  // rolling resistance on side a / the sphere's clump [N m]
+  std::vector<double> rolling_b;  // on side b (sphere pairs only; geometry is not turned by it)
+  std::vector<double> power;      // geometry pairs: power the geometry delivers to the particle [W]
+  std::int64_t generation = -1;   // neighbour-list builds these results belong to
   void Reset(std::size_t n, bool with_power);
 };
 

@@ -27,7 +27,7 @@
 namespace seedbed::contact {
 
 // Bumped whenever this header (or anything a plugin sees) changes incompatibly.
-inline constexpr int kPluginApiVersion = 2;
+inline constexpr int kPluginApiVersion = 3;
 
 // Elastic and inertial properties of one body's material (SPEC section 2).
 struct Material {
@@ -82,8 +82,8 @@ struct ContactState {
   double overlap;   // delta [m], > 0
   Vec3 normal;      // unit, from a to b
   Vec3 v_rel;       // surface velocity of b minus a at the contact point [m/s]
-  Vec3 omega_a;     // angular velocity of body a [rad/s]
-  Vec3 omega_b;     // angular velocity of body b [rad/s]
+  Vec3 omega_a;     // angular velocity of body a [rad/s] at the start of the step
+  Vec3 omega_b;     // angular velocity of body b [rad/s] at the start of the step
   double arm_a;     // |contact point - centre of mass of a| [m]
   double arm_b;     // |contact point - centre of mass of b| [m] (0 for geometry)
   double radius_a;  // sphere radius of a [m]
@@ -94,12 +94,20 @@ struct ContactState {
   double* history;  // HistorySize() doubles of this contact
 };
 
+// A model writes every field of every result.
 struct ContactResult {
-  Vec3 force;     // force on b [N]
-  Vec3 torque_a;  // torque on a besides the lever arm of -force (rolling resistance) [N m]
-  Vec3 torque_b;  // torque on b besides the lever arm of force [N m]
-  int branch;     // index into BranchNames(), 0 if the model has no branches
+  Vec3 force;        // force on b [N]
+  Vec3 torque_a;     // torque on a besides the lever arm of -force [N m]
+  Vec3 torque_b;     // torque on b besides the lever arm of force [N m]
+  double rolling_a;  // rolling resistance on a, mu_r |f_hys| R_a [N m] (see below)
+  double rolling_b;  // rolling resistance on b, mu_r |f_hys| R_b [N m]
+  int branch;        // index into BranchNames(), 0 if the model has no branches
 };
+// Rolling resistance is not a torque vector: the engine adds up rolling_a, rolling_b of all the
+// contacts of a body and applies their sum against the body's spin, implicitly and never
+// reversing it within a step (dynamics/rolling_resistance.h). A model with a rolling-resistance
+// law of the constant-directional-torque kind reports its magnitude here; torque_a, torque_b are
+// for other torques, which the engine applies as they are.
 
 class ContactModel {
  public:

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "seedbed/dynamics/rolling_resistance.h"
+
 namespace seedbed::dynamics {
 
 namespace {
@@ -9,42 +11,36 @@ namespace {
 inline void SumPairs(int i, const collision::Incidence& incidence,
                      const contact::PairForces& sphere_forces,
                      const contact::PairForces& geometry_forces, particles::ParticleStore& store) {
-  {
-    Vec3 f = Vec3::Zero();
-    Vec3 t = Vec3::Zero();
-    for (int e = incidence.offsets[i]; e < incidence.offsets[i + 1]; ++e) {
-      const std::uint32_t entry = incidence.entries[e];
-      const std::uint32_t k = entry >> 2;
-      switch (entry & 3u) {
-        case 0:
-          f -= sphere_forces.force[k];
-          t += sphere_forces.torque_a[k];
-          break;
-        case 1:
-          f += sphere_forces.force[k];
-          t += sphere_forces.torque_b[k];
-          break;
-        default:
-          f -= geometry_forces.force[k];
-          t += geometry_forces.torque_a[k];
-          break;
-      }
+  Vec3 f = Vec3::Zero();
+  Vec3 t = Vec3::Zero();
+  double rolling = 0;
+  for (int e = incidence.offsets[i]; e < incidence.offsets[i + 1]; ++e) {
+    const std::uint32_t entry = incidence.entries[e];
+    const std::uint32_t k = entry >> 2;
+    switch (entry & 3u) {
+      case 0:
+        f -= sphere_forces.force[k];
+        t += sphere_forces.torque_a[k];
+        rolling += sphere_forces.rolling_a[k];
+        break;
+      case 1:
+        f += sphere_forces.force[k];
+        t += sphere_forces.torque_b[k];
+        rolling += sphere_forces.rolling_b[k];
+        break;
+      default:
+        f -= geometry_forces.force[k];
+        t += geometry_forces.torque_a[k];
+        rolling += geometry_forces.rolling_a[k];
+        break;
     }
-    store.force[i] = f;
-    store.torque[i] = t;
   }
+  store.force[i] = f;
+  store.torque[i] = t;
+  store.rolling[i] = rolling;
 }
 
 }  // namespace
-
-void AccumulatePairForces(const collision::Incidence& incidence,
-                          const contact::PairForces& sphere_forces,
-                          const contact::PairForces& geometry_forces,
-                          particles::ParticleStore& store) {
-  const int n = static_cast<int>(store.NumClumps());
-#pragma omp parallel for schedule(static) if (n > 2000)
-  for (int i = 0; i < n; ++i) SumPairs(i, incidence, sphere_forces, geometry_forces, store);
-}
 
 namespace {
 
@@ -150,17 +146,13 @@ inline void IntegrateClump(int i, const Vec3& gravity, double dt, particles::Par
   store.velocity[i] += (store.force[i] * store.inv_mass[i] + gravity) * dt;
   store.position[i] += store.velocity[i] * dt;
   store.angular_momentum[i] += store.torque[i] * dt;
+  ApplyRollingResistance(store.rolling[i], store.orientation[i], store.inv_inertia[i], dt,
+                         store.angular_momentum[i]);
   RotateFree(store.orientation[i], store.inv_inertia[i], store.angular_momentum[i], dt);
   store.angular_velocity[i] = store.AngularVelocityOf(i);
 }
 
 }  // namespace
-
-void Integrate(particles::ParticleStore& store, const Vec3& gravity, double dt) {
-  const int n = static_cast<int>(store.NumClumps());
-#pragma omp parallel for schedule(static) if (n > 1000)
-  for (int i = 0; i < n; ++i) IntegrateClump(i, gravity, dt, store);
-}
 
 AdvanceFlags AdvanceClumps(const collision::Incidence& incidence,
                            const contact::PairForces& sphere_forces,

@@ -4,13 +4,15 @@
 // of the current positions and velocities. It is the position-Verlet/leapfrog family: second
 // order in positions, symplectic, and it needs nothing but the state (x, v) to restart.
 //
-// Rotation: angular momentum L (world frame) is kicked by the torque, L += tau dt; then the clump
-// rotates freely for dt with the symmetric splitting of the free rigid body into rotations about
-// its principal axes, R1(dt/2) R2(dt/2) R3(dt) R2(dt/2) R1(dt/2) (Dullweber, Leimkuhler and
-// McLachlan 1997, the NO_SQUISH scheme of Miller et al. 2002). Each sub-rotation is exact, so L
-// is conserved to rounding without torque and the kinetic energy error stays bounded (O(dt^2),
-// no drift). The gyroscopic term is contained in the free rotation. Spheres (equal moments)
-// rotate exactly about w = L / I. Angular velocity is always derived, w = R I^-1 R^T L.
+// Rotation: angular momentum L (world frame) is kicked by the torque, L += tau dt, then by the
+// rolling resistance, applied against the spin L gives and never reversing it
+// (dynamics/rolling_resistance.h); then the clump rotates freely for dt with the symmetric
+// splitting of the free rigid body into rotations about its principal axes, R1(dt/2) R2(dt/2)
+// R3(dt) R2(dt/2) R1(dt/2) (Dullweber, Leimkuhler and McLachlan 1997, the NO_SQUISH scheme of
+// Miller et al. 2002). Each sub-rotation is exact, so L is conserved to rounding without torque and
+// the kinetic energy error stays bounded (O(dt^2), no drift). The gyroscopic term is contained in
+// the free rotation. Spheres (equal moments) rotate exactly about w = L / I. Angular velocity is
+// always derived, w = R I^-1 R^T L.
 //
 // Everything is per clump with no shared writes, so results do not depend on the thread count.
 #pragma once
@@ -22,15 +24,6 @@
 #include "seedbed/particles/particle_store.h"
 
 namespace seedbed::dynamics {
-
-// store.force and store.torque := sum of the pair results of each clump, in pair order.
-void AccumulatePairForces(const collision::Incidence& incidence,
-                          const contact::PairForces& sphere_forces,
-                          const contact::PairForces& geometry_forces,
-                          particles::ParticleStore& store);
-
-// One step of dt [s] under the accumulated forces plus gravity [m/s^2].
-void Integrate(particles::ParticleStore& store, const Vec3& gravity, double dt);
 
 // What the step after this one needs to know about the new positions.
 struct AdvanceChecks {
@@ -45,7 +38,8 @@ struct AdvanceFlags {
 };
 
 // The dynamics stage in one pass over the clumps (one parallel region per step): the pair
-// results of each clump summed in pair order into store.force / store.torque, the integration,
+// results of each clump summed in pair order into store.force / store.torque / store.rolling,
+// the integration,
 // the new sphere centres, and the checks the next step needs.
 AdvanceFlags AdvanceClumps(const collision::Incidence& incidence,
                            const contact::PairForces& sphere_forces,

@@ -22,6 +22,7 @@ void ParticleStore::Reserve(std::size_t clumps, std::size_t spheres) {
   angular_velocity.reserve(clumps);
   force.reserve(clumps);
   torque.reserve(clumps);
+  rolling.reserve(clumps);
   mass.reserve(clumps);
   inv_mass.reserve(clumps);
   inertia.reserve(clumps);
@@ -68,6 +69,7 @@ int ParticleStore::AddClump(const ClumpSpec& s) {
   angular_velocity.push_back(Vec3::Zero());
   force.push_back(Vec3::Zero());
   torque.push_back(Vec3::Zero());
+  rolling.push_back(0.0);
   mass.push_back(s.mass);
   inv_mass.push_back(1.0 / s.mass);
   inertia.push_back(s.inertia);
@@ -108,6 +110,7 @@ std::vector<int> ParticleStore::RemoveIf(const std::function<bool(int)>& remove)
       angular_velocity[out] = angular_velocity[i];
       force[out] = force[i];
       torque[out] = torque[i];
+      rolling[out] = rolling[i];
       mass[out] = mass[i];
       inv_mass[out] = inv_mass[i];
       inertia[out] = inertia[i];
@@ -134,6 +137,7 @@ std::vector<int> ParticleStore::RemoveIf(const std::function<bool(int)>& remove)
   }
   shrink(id, out);
   shrink(orientation, out);
+  shrink(rolling, out);
   shrink(mass, out);
   shrink(inv_mass, out);
   shrink(bounding_radius, out);

@@ -87,6 +87,7 @@ class ParticleStore {
   std::vector<Vec3> angular_velocity;  // world frame [rad/s], derived from angular_momentum
   std::vector<Vec3> force;             // contact force accumulated this step [N]
   std::vector<Vec3> torque;            // contact torque about the centre of mass [N m]
+  std::vector<double> rolling;         // sum of the contacts' rolling resistance [N m]
   std::vector<double> mass;
   std::vector<double> inv_mass;
   std::vector<Vec3> inertia;            // principal moments [kg m^2]

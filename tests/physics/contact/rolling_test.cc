@@ -1,4 +1,5 @@
-// Rolling friction (constant directional torque, plugins/granular/rolling_kernel.h): a sphere
+// Rolling friction (constant directional torque, plugins/granular/rolling_kernel.h, applied as
+// the engine does, dynamics/rolling_resistance.h): a sphere
 // rolling without slip on a plane under gravity stops after the analytic distance. With the torque
 // mu_r m g R and rolling without slip, the deceleration is
 //   a = mu_r g R * m R / (I + m R^2)     (= mu_r g / 1.4 for a solid sphere),
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "seedbed/dynamics/rolling_resistance.h"
 #include "tests/unit/contact/contact_fixture.h"
 
 namespace seedbed::contact {
@@ -57,10 +59,13 @@ Roll RollToStop(const ContactModel& model, double radius, double density, double
     c.history = history.data();
     const ContactResult r = testing::EvaluateOne(model, c);
     const Vec3 force_on_sphere = -r.force + Vec3(0, 0, -m * g);
-    const Vec3 torque = arm.cross(-r.force) + r.torque_a;
+    const Vec3 torque = arm.cross(-r.force) + r.torque_a;  // then the rolling resistance
     if (out.time > 100 * dt) out.max_slip = std::max(out.max_slip, c.v_rel.norm());
     v += force_on_sphere / m * dt;
-    w += torque / inertia * dt;
+    Vec3 l = inertia * w + torque * dt;
+    dynamics::ApplyRollingResistance(r.rolling_a, Quat::Identity(), Vec3::Constant(1 / inertia), dt,
+                                     l);
+    w = l / inertia;
     x += v * dt;
     out.time += dt;
     if (v.x() <= 0) break;

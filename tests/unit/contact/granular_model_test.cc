@@ -60,6 +60,8 @@ TEST(GranularModel, PairSwapGivesEqualAndOppositeForcesAndSwappedHistory) {
       ExpectNear(r_ba.force, -r_ab.force, scale);
       ExpectNear(r_ba.torque_a, r_ab.torque_b, scale * 0.005);
       ExpectNear(r_ba.torque_b, r_ab.torque_a, scale * 0.005);
+      EXPECT_NEAR(r_ba.rolling_a, r_ab.rolling_b, 1e-9 * std::abs(r_ab.rolling_b));
+      EXPECT_NEAR(r_ba.rolling_b, r_ab.rolling_a, 1e-9 * std::abs(r_ab.rolling_a));
       EXPECT_EQ(r_ba.branch, r_ab.branch);
       if (!m.BranchNames().empty()) branches.emplace_back(m.BranchNames()[r_ab.branch]);
       int offset = 0;
@@ -191,21 +193,26 @@ TEST(GranularModel, EepaCoulombLimitIncludesTheAdhesionAndVanishesOnTheAdhesiveB
   EXPECT_EQ(Vec3(h[3], h[4], h[5]).norm(), 0.0);
 }
 
-TEST(GranularModel, RollingTorqueOpposesEachBodysSpinWithMuRFhysArm) {
+TEST(GranularModel, RollingResistanceIsMuRFhysArmOfEachBody) {
   const InteractionTable table = Table(PairYaml("hertz_mindlin"));
   const ContactModel& model = table.Require(0, 0);
   std::vector<double> h(static_cast<std::size_t>(model.HistorySize()));
   ContactState c = SphereContact(1e-4, h.data());
   c.omega_a = Vec3(0, 3, 4);
   c.omega_b = Vec3(-2, 0, 0);
+  c.arm_a = 0.004;
+  c.arm_b = 0.007;
   const ContactResult r = EvaluateOne(model, c);
   const double e_star = 1.0 / (2 * (1 - 0.28 * 0.28) / (2 * 1e6 * 1.28));
   const double f_hys = 4.0 / 3.0 * e_star * std::sqrt(0.0025) * std::pow(1e-4, 1.5);
   EXPECT_NEAR(r.force.z(), f_hys, 1e-12);
-  ExpectNear(r.torque_a, -0.15 * f_hys * c.arm_a * Vec3(0, 0.6, 0.8), 1);
-  ExpectNear(r.torque_b, -0.15 * f_hys * c.arm_b * Vec3(-1, 0, 0), 1);
-  c.omega_a.setZero();  // the guard: no spin, no rolling torque
-  EXPECT_EQ(EvaluateOne(model, c).torque_a.norm(), 0.0);
+  EXPECT_NEAR(r.rolling_a, 0.15 * f_hys * 0.004, 1e-15 * f_hys);
+  EXPECT_NEAR(r.rolling_b, 0.15 * f_hys * 0.007, 1e-15 * f_hys);
+  // The engine applies it against the spin (dynamics/rolling_resistance.h): no torque vector.
+  EXPECT_EQ(r.torque_a.norm(), 0.0);
+  EXPECT_EQ(r.torque_b.norm(), 0.0);
+  c.omega_a.setZero();  // the magnitude does not depend on the spin
+  EXPECT_EQ(EvaluateOne(model, c).rolling_a, r.rolling_a);
 }
 
 TEST(GranularModel, ReportsItsSlotsAndHistory) {
