@@ -81,6 +81,21 @@ SweepFit FitSweep(const Sweep& sweep, const FitOptions& options) {
     }
     return fit(data, label);
   };
+  // SC is the noisy measurement (a few probes per pass): an SC relation its data do not
+  // determine (no curvature, SC already saturated at the smallest depth, a best fit on a bound)
+  // is skipped with the reason instead of failing the other fits.
+  auto or_skip = [&](const char* family, double key, auto fit) {
+    return [&, family, key, fit](const CurveData& d,
+                                 const std::string& label) -> std::optional<CurveFit> {
+      try {
+        return fit(d, label);
+      } catch (const Error& e) {
+        log::Warning(sweep.origin, ": ", label, " skipped: ", e.what());
+        out.skipped.push_back({family, key, e.what()});
+        return std::nullopt;
+      }
+    };
+  };
 
   for (const auto& [speed, rows] : GroupBy(sweep.speed_mps)) {
     const std::string at = StrCat(" at v = ", speed, " m/s");
@@ -96,20 +111,8 @@ SweepFit FitSweep(const Sweep& sweep, const FitOptions& options) {
                          exp_fit(ExponentialSign::kPositive))) {
       out.fn0_vs_depth.push_back({speed, std::move(*f)});
     }
-    // SC is the noisy measurement (a few probes per pass): an SC(h) that the data of one speed do
-    // not determine (e.g. already saturated at the smallest depth) is skipped with the reason,
-    // like SC(Fn0) below, instead of failing the fits of the other speeds and relations.
-    auto sc_fit = [&](const CurveData& d, const std::string& label) -> std::optional<CurveFit> {
-      try {
-        return FitExponential(d, ExponentialSign::kNegative, label, options);
-      } catch (const Error& e) {
-        log::Warning(sweep.origin, ": ", label, " skipped: ", e.what());
-        out.skipped.push_back({"sc_vs_depth", speed, e.what()});
-        return std::nullopt;
-      }
-    };
-    if (auto f =
-            attempt("sc_vs_depth", speed, CurveModel::kExponential, sc, "SC(h)" + at, sc_fit)) {
+    if (auto f = attempt("sc_vs_depth", speed, CurveModel::kExponential, sc, "SC(h)" + at,
+                         or_skip("sc_vs_depth", speed, exp_fit(ExponentialSign::kNegative)))) {
       out.sc_vs_depth.push_back({speed, std::move(*f)});
     }
   }
@@ -131,19 +134,12 @@ SweepFit FitSweep(const Sweep& sweep, const FitOptions& options) {
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   CurveData sc_fn0 = Select(all, sweep.fn0_N, sweep.sc_kPa, sweep.sc_std_kPa, "Fn0_N", "SC_kPa");
   // SC(Fn0) pools every point of the sweep, and its three parameters need curvature the noisy SC
-  // of a small sweep may not show: a relation the data do not determine is reported as skipped,
-  // with the reason, instead of failing the fits of the other relations.
+  // of a small sweep may not show.
   out.sc_vs_fn0 =
       attempt("sc_vs_fn0", 0, CurveModel::kPower, sc_fn0, "SC(Fn0), all speeds",
-              [&](const CurveData& d, const std::string& label) -> std::optional<CurveFit> {
-                try {
-                  return FitPower(d, label, options);
-                } catch (const Error& e) {
-                  log::Warning(sweep.origin, ": ", label, " skipped: ", e.what());
-                  out.skipped.push_back({"sc_vs_fn0", 0, e.what()});
-                  return std::nullopt;
-                }
-              });
+              or_skip("sc_vs_fn0", 0, [&](const CurveData& d, const std::string& label) {
+                return FitPower(d, label, options);
+              }));
 
   if (out.fn0_vs_depth.empty() && out.sc_vs_depth.empty() && out.fn0_vs_speed.empty() &&
       !out.sc_vs_fn0) {

@@ -231,6 +231,16 @@ ImpactResult RunImpact(const SingleContact& setup, double speed, double angle_de
   const Vec3 t_dir = Vec3::UnitX();
   const Vec3 v_start = contact_velocity(n0, 0.0, point);
   const double vt_start = v_start.dot(t_dir);
+  // The torques kick the spin; then the rolling resistance acts against it, as in a step
+  // of the engine (dynamics/rolling_resistance.h).
+  const auto spin = [dt](Body& body, const Vec3& torque, double rolling) {
+    body.w += torque / body.inertia * dt;
+    if (!(rolling > 0)) return;
+    Vec3 l = body.inertia * body.w;
+    dynamics::ApplyRollingResistance(rolling, Quat::Identity(), Vec3::Constant(1 / body.inertia),
+                                     dt, l);
+    body.w = l / body.inertia;
+  };
   for (long step = 0; step < max_steps; ++step) {
     double overlap;
     geometry(overlap, n);
@@ -255,16 +265,6 @@ ImpactResult RunImpact(const SingleContact& setup, double speed, double angle_de
       sample.tangential_force = r.force.dot(t_dir);
       sample.branch = BranchName(*setup.model, r.branch);
       a.v -= r.force / a.m * dt;
-      // The torques kick the spin; then the rolling resistance acts against it, as in a step
-      // of the engine (dynamics/rolling_resistance.h).
-      const auto spin = [dt](Body& body, const Vec3& torque, double rolling) {
-        body.w += torque / body.inertia * dt;
-        if (!(rolling > 0)) return;
-        Vec3 l = body.inertia * body.w;
-        dynamics::ApplyRollingResistance(rolling, Quat::Identity(),
-                                         Vec3::Constant(1 / body.inertia), dt, l);
-        body.w = l / body.inertia;
-      };
       spin(a, (point - a.x).cross(-r.force) + r.torque_a, r.rolling_a);
       if (!plane) {
         b.v += r.force / b.m * dt;

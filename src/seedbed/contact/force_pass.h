@@ -4,9 +4,8 @@
 // Work is split into fixed blocks of pairs; each block gathers its touching contacts into a
 // ContactState buffer, calls the class's model once, and writes the per-pair results (force on
 // b, torque on a about its centre of mass, torque on b, the rolling resistance on a and b) into
-// arrays indexed by pair. Nothing is
-// summed here: the per-clump sums happen afterwards in pair order, so results are the same bits
-// for any number of threads.
+// arrays indexed by pair. Nothing is summed here: the per-clump sums happen afterwards in pair
+// order, so results are the same bits for any number of threads.
 //
 // A pair that is not touching has its history reset and its results zeroed (once, when it
 // separates; after a neighbour-list rebuild all results start at zero).

@@ -208,9 +208,7 @@ TEST_P(Incline, HoldsBelowTheFrictionAngleAndSlidesAbove) {
   model.kt = 4e3;
   model.ct = 0.5;
   model.mu = mu;
-  dynamics::WorldOptions o = BoxOptions(1e-5, Vec3(-5, -5, -0.1), Vec3(5, 5, 1));
-  o.gravity = 9.81 * Vec3(std::sin(theta), 0, -std::cos(theta));
-  dynamics::World world(o, SingleMaterialSetup(&model));
+  dynamics::World world(testing::TiltedBoxOptions(1e-5, theta), SingleMaterialSetup(&model));
   world.AddGeometry(FloorPlane());
   particles::ClumpSpec c;
   c.sphere_centres = {Vec3(-0.006, -0.003, 0), Vec3(0.006, -0.003, 0), Vec3(0, 0.006, 0)};

@@ -78,9 +78,7 @@ TEST_P(RollingIncline, HoldsBelowTanThetaEqualsMuRWithoutCreepingAndRollsAbove) 
   model.ct = 0.2;
   model.mu = 0.8;
   model.mu_r = mu_r;
-  dynamics::WorldOptions o = BoxOptions(1e-5, Vec3(-5, -5, -0.1), Vec3(5, 5, 1));
-  o.gravity = 9.81 * Vec3(std::sin(theta), 0, -std::cos(theta));
-  dynamics::World world(o, SingleMaterialSetup(&model));
+  dynamics::World world(testing::TiltedBoxOptions(1e-5, theta), SingleMaterialSetup(&model));
   world.AddGeometry(FloorPlane());
   particles::ClumpSpec s = SphereSpec(Vec3::Zero(), radius);
   s.position = Vec3(0, 0, radius - s.mass * 9.81 * std::cos(theta) / model.kn);
