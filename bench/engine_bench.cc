@@ -175,9 +175,9 @@ void BM_Integrate(benchmark::State& state, const std::string& scene) {
   checks.domain = w.options().domain;
   checks.periodic_axis = w.options().periodic.axis;
   for (auto _ : state) {
-    const dynamics::AdvanceFlags flags =
-        dynamics::AdvanceClumps(w.neighbor_list().incidence(), sphere_forces, geometry_forces,
-                                w.options().gravity, w.dt(), checks, store);
+    const dynamics::AdvanceFlags flags = dynamics::AdvanceClumps(
+        w.neighbor_list().sphere_pairs(), w.neighbor_list().geometry_pairs(), sphere_forces,
+        geometry_forces, w.options().gravity, w.dt(), checks, store);
     benchmark::DoNotOptimize(flags);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(store.NumSpheres()));

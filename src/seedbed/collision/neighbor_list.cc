@@ -323,27 +323,7 @@ void NeighborList::BuildGeometry(const particles::ParticleStore& store,
   geometry_reference_.resize(geometries.size());
   for (std::size_t g = 0; g < geometries.size(); ++g)
     geometry_reference_[g] = geometries[g].position;
-  BuildIncidence(store.NumClumps());
   ++num_geometry_builds_;
-}
-
-void NeighborList::BuildIncidence(std::size_t num_clumps) {
-  const int n = static_cast<int>(num_clumps);
-  incidence_.offsets.assign(n + 1, 0);
-  for (const auto& p : sphere_pairs_)
-    ++incidence_.offsets[p.clump_a + 1], ++incidence_.offsets[p.clump_b + 1];
-  for (const auto& p : geometry_pairs_) ++incidence_.offsets[p.clump + 1];
-  for (int i = 0; i < n; ++i) incidence_.offsets[i + 1] += incidence_.offsets[i];
-  incidence_.entries.resize(incidence_.offsets[n]);
-  std::vector<std::int32_t> fill(incidence_.offsets.begin(), incidence_.offsets.end() - 1);
-  for (std::size_t k = 0; k < sphere_pairs_.size(); ++k) {
-    const auto& p = sphere_pairs_[k];
-    incidence_.entries[fill[p.clump_a]++] = static_cast<std::uint32_t>(4 * k + 0);
-    incidence_.entries[fill[p.clump_b]++] = static_cast<std::uint32_t>(4 * k + 1);
-  }
-  for (std::size_t k = 0; k < geometry_pairs_.size(); ++k) {
-    incidence_.entries[fill[geometry_pairs_[k].clump]++] = static_cast<std::uint32_t>(4 * k + 2);
-  }
 }
 
 NeighborList::Rebuild NeighborList::NeedsRebuild(

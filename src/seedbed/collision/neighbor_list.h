@@ -62,13 +62,6 @@ struct PairClassTable {
   std::int32_t Of(int m1, int m2) const { return cls[m1 * num_materials + m2]; }
 };
 
-// Which clump appears in which pair, for the deterministic per-clump force sum: entry =
-// 4 * pair index + role (0: side a of a sphere pair, 1: side b, 2: the sphere of a geometry pair).
-struct Incidence {
-  std::vector<std::int32_t> offsets;  // NumClumps() + 1
-  std::vector<std::uint32_t> entries;
-};
-
 class NeighborList {
  public:
   struct Options {
@@ -117,7 +110,6 @@ class NeighborList {
   const std::vector<GeometryPair>& geometry_pairs() const { return geometry_pairs_; }
   const std::vector<PairKey>& geometry_keys() const { return geometry_keys_; }
   const std::vector<ClassRange>& geometry_ranges() const { return geometry_ranges_; }
-  const Incidence& incidence() const { return incidence_; }
   Vec3 Period() const { return period_; }
   double skin() const { return options_.skin; }
   std::int64_t num_builds() const { return num_builds_; }
@@ -130,7 +122,6 @@ class NeighborList {
  private:
   Options options_;
   Vec3 period_ = Vec3::Zero();
-  void BuildIncidence(std::size_t num_clumps);
   // The sphere pairs of clump pair bp within the skin, from the reference centres.
   void AddSpherePairs(const particles::ParticleStore& store, const PairClassTable& classes,
                       const std::vector<std::string>& material_names, const BodyPair& bp,
@@ -147,7 +138,6 @@ class NeighborList {
   std::vector<GeometryPair> geometry_pairs_;
   std::vector<PairKey> geometry_keys_;
   std::vector<ClassRange> geometry_ranges_;
-  Incidence incidence_;
   std::vector<Vec3> sphere_reference_;    // sphere centres at their clump's last (re)build
   std::vector<Vec3> geometry_reference_;  // geometry positions at the last build
   std::int64_t num_builds_ = 0;

@@ -1,5 +1,7 @@
 #include "seedbed/dynamics/integrator.h"
 
+#include <omp.h>
+
 #include <cmath>
 
 #include "seedbed/dynamics/rolling_resistance.h"
@@ -8,36 +10,41 @@ namespace seedbed::dynamics {
 
 namespace {
 
-inline void SumPairs(int i, const collision::Incidence& incidence,
-                     const contact::PairForces& sphere_forces,
-                     const contact::PairForces& geometry_forces, particles::ParticleStore& store) {
-  Vec3 f = Vec3::Zero();
-  Vec3 t = Vec3::Zero();
-  double rolling = 0;
-  for (int e = incidence.offsets[i]; e < incidence.offsets[i + 1]; ++e) {
-    const std::uint32_t entry = incidence.entries[e];
-    const std::uint32_t k = entry >> 2;
-    switch (entry & 3u) {
-      case 0:
-        f -= sphere_forces.force[k];
-        t += sphere_forces.torque_a[k];
-        rolling += sphere_forces.rolling_a[k];
-        break;
-      case 1:
-        f += sphere_forces.force[k];
-        t += sphere_forces.torque_b[k];
-        rolling += sphere_forces.rolling_b[k];
-        break;
-      default:
-        f -= geometry_forces.force[k];
-        t += geometry_forces.torque_a[k];
-        rolling += geometry_forces.rolling_a[k];
-        break;
+// The pair results of the clumps in [lo, hi) summed into store.force / torque / rolling: a
+// scatter over the pairs in pair order (sphere pairs, then geometry pairs), so each clump's
+// contributions add up in increasing pair index whatever the range. The clump arrays stay in
+// cache; a gather of each clump's pairs by index missed it for nearly every side b.
+void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
+              std::span<const collision::GeometryPair> gpairs,
+              const contact::PairForces& sphere_forces, const contact::PairForces& geometry_forces,
+              particles::ParticleStore& store) {
+  for (int i = lo; i < hi; ++i) {
+    store.force[i].setZero();
+    store.torque[i].setZero();
+    store.rolling[i] = 0;
+  }
+  const auto width = static_cast<std::uint32_t>(hi - lo);
+  auto mine = [&](std::int32_t c) { return static_cast<std::uint32_t>(c - lo) < width; };
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const collision::SpherePair& p = pairs[k];
+    if (mine(p.clump_a)) {
+      store.force[p.clump_a] -= sphere_forces.force[k];
+      store.torque[p.clump_a] += sphere_forces.torque_a[k];
+      store.rolling[p.clump_a] += sphere_forces.rolling_a[k];
+    }
+    if (mine(p.clump_b)) {
+      store.force[p.clump_b] += sphere_forces.force[k];
+      store.torque[p.clump_b] += sphere_forces.torque_b[k];
+      store.rolling[p.clump_b] += sphere_forces.rolling_b[k];
     }
   }
-  store.force[i] = f;
-  store.torque[i] = t;
-  store.rolling[i] = rolling;
+  for (std::size_t k = 0; k < gpairs.size(); ++k) {
+    const std::int32_t c = gpairs[k].clump;
+    if (!mine(c)) continue;
+    store.force[c] -= geometry_forces.force[k];
+    store.torque[c] += geometry_forces.torque_a[k];
+    store.rolling[c] += geometry_forces.rolling_a[k];
+  }
 }
 
 }  // namespace
@@ -149,12 +156,12 @@ inline void IntegrateClump(int i, const Vec3& gravity, double dt, particles::Par
   ApplyRollingResistance(store.rolling[i], store.orientation[i], store.inv_inertia[i], dt,
                          store.angular_momentum[i]);
   RotateFree(store.orientation[i], store.inv_inertia[i], store.angular_momentum[i], dt);
-  store.angular_velocity[i] = store.AngularVelocityOf(i);
 }
 
 }  // namespace
 
-AdvanceFlags AdvanceClumps(const collision::Incidence& incidence,
+AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
+                           std::span<const collision::GeometryPair> gpairs,
                            const contact::PairForces& sphere_forces,
                            const contact::PairForces& geometry_forces, const Vec3& gravity,
                            double dt, const AdvanceChecks& checks,
@@ -164,21 +171,27 @@ AdvanceFlags AdvanceClumps(const collision::Incidence& incidence,
   const bool have_ref = ref && ref->size() == store.NumSpheres();
   int moved = have_ref ? 0 : 1;
   int exited = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved, exited) if (n > 1000)
-  for (int i = 0; i < n; ++i) {
-    SumPairs(i, incidence, sphere_forces, geometry_forces, store);
-    IntegrateClump(i, gravity, dt, store);
-    store.UpdateClumpSpheres(i);
-    if (have_ref) {
-      for (int s = store.first_sphere[i]; s < store.first_sphere[i + 1]; ++s) {
-        moved |= ((store.sphere_world[s].centre - (*ref)[s]).squaredNorm() > checks.limit2) ? 1 : 0;
+#pragma omp parallel reduction(| : moved, exited) if (n > 1000)
+  {
+    // Each thread sums and moves its own block of clumps: no barrier between the two.
+    const std::int64_t threads = omp_get_num_threads(), t = omp_get_thread_num();
+    const int lo = static_cast<int>(n * t / threads), hi = static_cast<int>(n * (t + 1) / threads);
+    SumPairs(lo, hi, pairs, gpairs, sphere_forces, geometry_forces, store);
+    for (int i = lo; i < hi; ++i) {
+      IntegrateClump(i, gravity, dt, store);
+      store.UpdateClumpDerived(i);
+      if (have_ref) {
+        for (int s = store.first_sphere[i]; s < store.first_sphere[i + 1]; ++s) {
+          moved |=
+              ((store.sphere_world[s].centre - (*ref)[s]).squaredNorm() > checks.limit2) ? 1 : 0;
+        }
       }
-    }
-    const Vec3& x = store.position[i];
-    for (int ax = 0; ax < 3; ++ax) {
-      if (ax != checks.periodic_axis &&
-          (x[ax] < checks.domain.lo[ax] || x[ax] > checks.domain.hi[ax])) {
-        exited = 1;
+      const Vec3& x = store.position[i];
+      for (int ax = 0; ax < 3; ++ax) {
+        if (ax != checks.periodic_axis &&
+            (x[ax] < checks.domain.lo[ax] || x[ax] > checks.domain.hi[ax])) {
+          exited = 1;
+        }
       }
     }
   }

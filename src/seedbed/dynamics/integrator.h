@@ -40,7 +40,8 @@ struct AdvanceFlags {
 // The dynamics stage in one pass over the clumps (one parallel region per step): the pair
 // results of each clump summed in pair order into store.force / store.torque / store.rolling,
 // the integration, the new sphere centres, and the checks the next step needs.
-AdvanceFlags AdvanceClumps(const collision::Incidence& incidence,
+AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
+                           std::span<const collision::GeometryPair> gpairs,
                            const contact::PairForces& sphere_forces,
                            const contact::PairForces& geometry_forces, const Vec3& gravity,
                            double dt, const AdvanceChecks& checks, particles::ParticleStore& store);

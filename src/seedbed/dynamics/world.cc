@@ -257,8 +257,9 @@ void World::Step() {
   checks.limit2 = 0.25 * options_.skin * options_.skin;
   checks.domain = options_.domain;
   checks.periodic_axis = options_.periodic.axis;
-  const AdvanceFlags flags = AdvanceClumps(list_.incidence(), sphere_forces_, geometry_forces_,
-                                           options_.gravity, options_.dt, checks, store_);
+  const AdvanceFlags flags =
+      AdvanceClumps(list_.sphere_pairs(), list_.geometry_pairs(), sphere_forces_, geometry_forces_,
+                    options_.gravity, options_.dt, checks, store_);
   spheres_moved_ = flags.moved;
   if (flags.exited) HandleExits();
   ++step_;

@@ -71,6 +71,28 @@ class ParticleStore {
   }
   // World-frame angular velocity from angular momentum: w = R I^-1 R^T L.
   Vec3 AngularVelocityOf(int i) const;
+  // Both after clump i moved: angular_velocity[i] = AngularVelocityOf(i) and the centres of
+  // UpdateClumpSpheres(i), the same bits, with one rotation matrix for the two.
+  void UpdateClumpDerived(int i) {
+    const Vec3& inv = inv_inertia[i];
+    const bool isotropic = inv.x() == inv.y() && inv.y() == inv.z();
+    const int s0 = first_sphere[i], s1 = first_sphere[i + 1];
+    const bool centred = s1 - s0 == 1 && sphere_offset[s0].isZero(0.0);
+    if (isotropic && centred) {
+      angular_velocity[i] = angular_momentum[i] * inv.x();
+      sphere_world[s0].centre = position[i];
+      return;
+    }
+    const Mat3 r = orientation[i].toRotationMatrix();
+    angular_velocity[i] = isotropic
+                              ? Vec3(angular_momentum[i] * inv.x())
+                              : Vec3(r * inv.cwiseProduct(r.transpose() * angular_momentum[i]));
+    if (centred) {
+      sphere_world[s0].centre = position[i];
+      return;
+    }
+    for (int s = s0; s < s1; ++s) sphere_world[s].centre = position[i] + r * sphere_offset[s];
+  }
   // Throws seedbed::Error naming the first clump with a non-finite state.
   void CheckFinite() const;
 

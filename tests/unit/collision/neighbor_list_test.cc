@@ -83,9 +83,6 @@ TEST_P(NeighborListTest, MatchesBruteForceWithPeriodicImages) {
   EXPECT_EQ(found, expected);
   EXPECT_GT(bp.NumGhosts(), 0);
   EXPECT_TRUE(std::is_sorted(list.sphere_keys().begin(), list.sphere_keys().end()));
-
-  // Incidence lists every pair twice, in pair order.
-  EXPECT_EQ(list.incidence().entries.size(), 2 * list.sphere_pairs().size());
 }
 
 TEST_P(NeighborListTest, RebuildTriggerFollowsHalfSkin) {
