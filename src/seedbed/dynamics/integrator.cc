@@ -25,25 +25,42 @@ void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
   }
   const auto width = static_cast<std::uint32_t>(hi - lo);
   auto mine = [&](std::int32_t c) { return static_cast<std::uint32_t>(c - lo) < width; };
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const collision::SpherePair& p = pairs[k];
-    if (mine(p.clump_a)) {
-      store.force[p.clump_a] -= sphere_forces.force[k];
-      store.torque[p.clump_a] += sphere_forces.torque_a[k];
-      store.rolling[p.clump_a] += sphere_forces.rolling_a[k];
+  // The pairs of one clump as side a are consecutive (sorted by a's key within a class), and no
+  // pair among them has that clump as side b (side a has the lower id), so a run's side a is
+  // summed in registers and stored once, in the same order as one pair at a time.
+  const std::size_t n = pairs.size();
+  std::size_t k = 0;
+  while (k < n) {
+    const std::int32_t a = pairs[k].clump_a;
+    const bool own_a = mine(a);
+    Vec3 f = own_a ? store.force[a] : Vec3::Zero();
+    Vec3 t = own_a ? store.torque[a] : Vec3::Zero();
+    double r = own_a ? store.rolling[a] : 0;
+    for (; k < n && pairs[k].clump_a == a; ++k) {
+      if (own_a) {
+        f -= sphere_forces.force[k];
+        t += sphere_forces.torque_a[k];
+        r += sphere_forces.rolling_a[k];
+      }
+      const std::int32_t b = pairs[k].clump_b;
+      if (mine(b)) {
+        store.force[b] += sphere_forces.force[k];
+        store.torque[b] += sphere_forces.torque_b[k];
+        store.rolling[b] += sphere_forces.rolling_b[k];
+      }
     }
-    if (mine(p.clump_b)) {
-      store.force[p.clump_b] += sphere_forces.force[k];
-      store.torque[p.clump_b] += sphere_forces.torque_b[k];
-      store.rolling[p.clump_b] += sphere_forces.rolling_b[k];
+    if (own_a) {
+      store.force[a] = f;
+      store.torque[a] = t;
+      store.rolling[a] = r;
     }
   }
-  for (std::size_t k = 0; k < gpairs.size(); ++k) {
-    const std::int32_t c = gpairs[k].clump;
+  for (std::size_t g = 0; g < gpairs.size(); ++g) {
+    const std::int32_t c = gpairs[g].clump;
     if (!mine(c)) continue;
-    store.force[c] -= geometry_forces.force[k];
-    store.torque[c] += geometry_forces.torque_a[k];
-    store.rolling[c] += geometry_forces.rolling_a[k];
+    store.force[c] -= geometry_forces.force[g];
+    store.torque[c] += geometry_forces.torque_a[g];
+    store.rolling[c] += geometry_forces.rolling_a[g];
   }
 }
 
