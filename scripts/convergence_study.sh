@@ -22,6 +22,9 @@ declare -A variants=(
   [shallow]="$shallow"
   [shallow_wide2]="$shallow --set bed.width_m=0.14"
   [shallow_long]="$shallow --set bed.length_m=1.2"
+  [shallow_wide]="$shallow --set bed.width_m=0.105"
+  # Another pluviation of the 0.2 m bed: the scatter between bed realisations.
+  [shallow_seed2]="$shallow --set seed=2"
   [base_dt2]="--set time_step.steps_per_contact=40"
   [base_dt4]="--set time_step.steps_per_contact=80"
   [base_dt_rayleigh]="--set time_step.steps_per_contact=10"
@@ -50,7 +53,7 @@ done_pass() {
   [[ -f "$1" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$1','r') else 1)"
 }
 all="shallow shallow_p19 shallow_dt2_p19 base base_p19 shallow_seed2_p19 shallow_wide_p19"
-all="$all shallow_wide2 shallow_wide2_p19 shallow_long base_dt2 base_dt_rayleigh"
+all="$all shallow_wide2 shallow_wide2_p19 shallow_long shallow_wide shallow_seed2 base_dt2 base_dt_rayleigh"
 all="$all base_probe_dt shallow_probe_dt shallow_long_probe_dt base_approach1um deep base_seed2"
 for name in ${VARIANTS:-$all}; do
   bed="$out/${bed_of[$name]:-$name}.bed.h5"

@@ -10,7 +10,8 @@ import h5py
 out = sys.argv[1] if len(sys.argv) > 1 else "out/convergence"
 names = ["base", "base_approach1um", "base_probe_dt", "base_dt_rayleigh", "base_dt2", "base_dt4",
          "base_seed2", "deep",
-         "shallow", "shallow_probe_dt", "shallow_long_probe_dt", "shallow_wide2", "shallow_long",
+         "shallow", "shallow_probe_dt", "shallow_long_probe_dt", "shallow_wide", "shallow_wide2",
+         "shallow_long", "shallow_seed2",
          "base_p19", "shallow_p19",
          "shallow_wide_p19", "shallow_wide2_p19", "shallow_dt2_p19", "shallow_seed2_p19"]
 # Each variant against the default slice with the same probes, or, for the variants of the

@@ -133,15 +133,19 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
                               PairForces& sphere_forces, PairForces& geometry_forces) const {
   const auto& pairs = list.sphere_pairs();
   const auto& gpairs = list.geometry_pairs();
-  // After a rebuild the pair indices mean other pairs: start from zero results.
-  const std::int64_t generation = list.num_builds() + list.num_geometry_builds();
-  if (generation != sphere_forces.generation || pairs.size() != sphere_forces.force.size()) {
+  // After a rebuild the pair indices mean other pairs: start from zero results. A rebuild of the
+  // geometry pairs alone (every full or partial build does one too) keeps the sphere pairs.
+  const std::int64_t sphere_generation = list.num_builds();
+  const std::int64_t geometry_generation = list.num_geometry_builds();
+  if (sphere_generation != sphere_forces.generation || pairs.size() != sphere_forces.force.size()) {
     sphere_forces.Reset(pairs.size(), false);
   }
-  if (generation != geometry_forces.generation || gpairs.size() != geometry_forces.force.size()) {
+  if (geometry_generation != geometry_forces.generation ||
+      gpairs.size() != geometry_forces.force.size()) {
     geometry_forces.Reset(gpairs.size(), true);
   }
-  sphere_forces.generation = geometry_forces.generation = generation;
+  sphere_forces.generation = sphere_generation;
+  geometry_forces.generation = geometry_generation;
   const Vec3 period = list.Period();
   const std::vector<Task> tasks = MakeTasks(list.sphere_ranges());
   const std::vector<Task> gtasks = MakeTasks(list.geometry_ranges());

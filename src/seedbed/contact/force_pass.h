@@ -30,7 +30,7 @@ struct PairForces {
   std::vector<double> rolling_a;  // rolling resistance on side a / the sphere's clump [N m]
   std::vector<double> rolling_b;  // on side b (sphere pairs only; geometry is not turned by it)
   std::vector<double> power;      // geometry pairs: power the geometry delivers to the particle [W]
-  std::int64_t generation = -1;   // neighbour-list builds these results belong to
+  std::int64_t generation = -1;   // the neighbour-list build these results belong to
   void Reset(std::size_t n, bool with_power);
 };
 
