@@ -160,13 +160,6 @@ void ParticleStore::UpdateSphereWorld() {
   for (int i = 0; i < n; ++i) UpdateClumpSpheres(i);
 }
 
-Vec3 ParticleStore::AngularVelocityOf(int i) const {
-  const Vec3& inv = inv_inertia[i];
-  if (inv.x() == inv.y() && inv.y() == inv.z()) return angular_momentum[i] * inv.x();
-  const Mat3 r = orientation[i].toRotationMatrix();
-  return r * inv_inertia[i].cwiseProduct(r.transpose() * angular_momentum[i]);
-}
-
 void ParticleStore::CheckFinite() const {
   for (std::size_t i = 0; i < NumClumps(); ++i) {
     if (!Finite(position[i]) || !Finite(velocity[i]) || !Finite(angular_momentum[i])) {

@@ -61,37 +61,28 @@ class ParticleStore {
   void UpdateSphereWorld();
   // The same for the spheres of clump i.
   void UpdateClumpSpheres(int i) {
-    const int s0 = first_sphere[i], s1 = first_sphere[i + 1];
-    if (s1 - s0 == 1 && sphere_offset[s0].isZero(0.0)) {
-      sphere_world[s0].centre = position[i];
+    if (SingleCentredSphere(i)) {
+      sphere_world[first_sphere[i]].centre = position[i];
       return;
     }
-    const Mat3 r = orientation[i].toRotationMatrix();
-    for (int s = s0; s < s1; ++s) sphere_world[s].centre = position[i] + r * sphere_offset[s];
+    PlaceSpheres(i, orientation[i].toRotationMatrix());
   }
   // World-frame angular velocity from angular momentum: w = R I^-1 R^T L.
-  Vec3 AngularVelocityOf(int i) const;
+  Vec3 AngularVelocityOf(int i) const {
+    if (Isotropic(i)) return angular_momentum[i] * inv_inertia[i].x();
+    return AngularVelocityOf(i, orientation[i].toRotationMatrix());
+  }
   // Both after clump i moved: angular_velocity[i] = AngularVelocityOf(i) and the centres of
   // UpdateClumpSpheres(i), the same bits, with one rotation matrix for the two.
   void UpdateClumpDerived(int i) {
-    const Vec3& inv = inv_inertia[i];
-    const bool isotropic = inv.x() == inv.y() && inv.y() == inv.z();
-    const int s0 = first_sphere[i], s1 = first_sphere[i + 1];
-    const bool centred = s1 - s0 == 1 && sphere_offset[s0].isZero(0.0);
-    if (isotropic && centred) {
-      angular_velocity[i] = angular_momentum[i] * inv.x();
-      sphere_world[s0].centre = position[i];
+    if (SingleCentredSphere(i)) {
+      angular_velocity[i] = AngularVelocityOf(i);
+      sphere_world[first_sphere[i]].centre = position[i];
       return;
     }
     const Mat3 r = orientation[i].toRotationMatrix();
-    angular_velocity[i] = isotropic
-                              ? Vec3(angular_momentum[i] * inv.x())
-                              : Vec3(r * inv.cwiseProduct(r.transpose() * angular_momentum[i]));
-    if (centred) {
-      sphere_world[s0].centre = position[i];
-      return;
-    }
-    for (int s = s0; s < s1; ++s) sphere_world[s].centre = position[i] + r * sphere_offset[s];
+    angular_velocity[i] = AngularVelocityOf(i, r);
+    PlaceSpheres(i, r);
   }
   // Throws seedbed::Error naming the first clump with a non-finite state.
   void CheckFinite() const;
@@ -128,6 +119,24 @@ class ParticleStore {
   std::vector<SpherePose> sphere_world;
 
  private:
+  bool Isotropic(int i) const {
+    const Vec3& inv = inv_inertia[i];
+    return inv.x() == inv.y() && inv.y() == inv.z();
+  }
+  bool SingleCentredSphere(int i) const {
+    const int s0 = first_sphere[i];
+    return first_sphere[i + 1] - s0 == 1 && sphere_offset[s0].isZero(0.0);
+  }
+  // w = R I^-1 R^T L with the rotation matrix r of the clump's orientation.
+  Vec3 AngularVelocityOf(int i, const Mat3& r) const {
+    if (Isotropic(i)) return angular_momentum[i] * inv_inertia[i].x();
+    return r * inv_inertia[i].cwiseProduct(r.transpose() * angular_momentum[i]);
+  }
+  void PlaceSpheres(int i, const Mat3& r) {
+    for (int s = first_sphere[i]; s < first_sphere[i + 1]; ++s) {
+      sphere_world[s].centre = position[i] + r * sphere_offset[s];
+    }
+  }
   std::uint64_t next_id_ = 0;
 };
 
