@@ -165,7 +165,8 @@ void NeighborList::Build(const particles::ParticleStore& store,
   SortByKey(sphere_pairs_, sphere_keys_, sphere_ranges_);
   cached_pairs_at_build_ = broadphase.NumCachedPairs();
   ++num_builds_;
-  BuildGeometry(store, geometries, classes, material_names);
+  geometry_reference_.clear();  // every clump has new boxes: scan every geometry
+  UpdateGeometryPairs(store, geometries, classes, material_names, {}, nullptr);
 }
 
 void NeighborList::AddSpherePairs(const particles::ParticleStore& store,
@@ -276,7 +277,7 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
   MakeRanges(sphere_keys_, sphere_ranges_);
   ++num_builds_;
   ++num_partial_builds_;
-  BuildGeometry(store, geometries, classes, material_names);
+  UpdateGeometryPairs(store, geometries, classes, material_names, moved, is_moved.data());
   return true;
 }
 
@@ -284,12 +285,33 @@ void NeighborList::BuildGeometry(const particles::ParticleStore& store,
                                  std::span<const geometry::Geometry> geometries,
                                  const PairClassTable& classes,
                                  const std::vector<std::string>& material_names) {
+  UpdateGeometryPairs(store, geometries, classes, material_names, {}, nullptr);
+}
+
+void NeighborList::UpdateGeometryPairs(const particles::ParticleStore& store,
+                                       std::span<const geometry::Geometry> geometries,
+                                       const PairClassTable& classes,
+                                       const std::vector<std::string>& material_names,
+                                       std::span<const int> moved, const char* is_moved) {
   const double skin = options_.skin;
   const int n_clumps = static_cast<int>(store.NumClumps());
   const int axis = period_.x() > 0 ? 0 : period_.y() > 0 ? 1 : period_.z() > 0 ? 2 : -1;
-  geometry_pairs_.clear();
-  geometry_keys_.clear();
+  // A geometry still at its reference position keeps the pairs of the clumps that kept theirs:
+  // the same pairs a scan would find, since neither its box nor theirs has changed. Only the
+  // geometries that moved, and the moved clumps against the others, are scanned.
+  const bool incremental = geometry_reference_.size() == geometries.size() &&
+                           geometry_pairs_.size() == geometry_keys_.size() &&
+                           (is_moved != nullptr || moved.empty());
+  std::vector<char> redo(geometries.size(), 1);
+  if (incremental) {
+    for (std::size_t g = 0; g < geometries.size(); ++g) {
+      redo[g] = geometries[g].position != geometry_reference_[g] ? 1 : 0;
+    }
+  }
+  std::vector<GeometryPair> fresh;
+  std::vector<PairKey> fresh_keys;
   for (std::size_t g = 0; g < geometries.size(); ++g) {
+    if (!redo[g] && moved.empty()) continue;
     const geometry::Geometry& geo = geometries[g];
     Aabb gbox = GeometryBox(geo);
     gbox.lo -= Vec3::Constant(0.5 * skin);
@@ -297,14 +319,14 @@ void NeighborList::BuildGeometry(const particles::ParticleStore& store,
     // A geometry that spans the periodic axis meets every clump in its own image.
     const bool spans = axis < 0 || (std::isinf(gbox.lo[axis]) && std::isinf(gbox.hi[axis]));
     const double gcentre = spans ? 0 : 0.5 * (gbox.lo[axis] + gbox.hi[axis]);
-    for (int c = 0; c < n_clumps; ++c) {
+    auto scan = [&](int c) {
       int image = 0;
       if (!spans) {
         const double ccentre = 0.5 * (clump_boxes_[c].lo[axis] + clump_boxes_[c].hi[axis]);
         image = static_cast<int>(std::lround((gcentre - ccentre) / period_[axis]));
       }
       const Vec3 shift = image * period_;
-      if (!gbox.Overlaps(clump_boxes_[c].Shifted(shift))) continue;
+      if (!gbox.Overlaps(clump_boxes_[c].Shifted(shift))) return;
       const int cls = classes.Of(store.material[c], geo.material);
       if (cls < 0) MissingLaw(material_names, store.material[c], geo.material);
       for (int p = store.first_sphere[c]; p < store.first_sphere[c + 1]; ++p) {
@@ -312,14 +334,49 @@ void NeighborList::BuildGeometry(const particles::ParticleStore& store,
             skin) {
           continue;
         }
-        PairKey key{static_cast<std::uint32_t>(cls), SphereKey(store.id[c], store.sphere_local[p]),
-                    GeometryKey(static_cast<std::uint32_t>(g))};
-        geometry_keys_.push_back(key);
-        geometry_pairs_.push_back({p, c, static_cast<std::int32_t>(g), image});
+        fresh_keys.push_back({static_cast<std::uint32_t>(cls),
+                              SphereKey(store.id[c], store.sphere_local[p]),
+                              GeometryKey(static_cast<std::uint32_t>(g))});
+        fresh.push_back({p, c, static_cast<std::int32_t>(g), image});
       }
+    };
+    if (redo[g]) {
+      for (int c = 0; c < n_clumps; ++c) scan(c);
+    } else {
+      for (int c : moved) scan(c);
     }
   }
-  SortByKey(geometry_pairs_, geometry_keys_, geometry_ranges_);
+  std::vector<ClassRange> unused;
+  SortByKey(fresh, fresh_keys, unused);
+  if (incremental) {
+    // Merge the kept pairs (in key order already) with the fresh ones.
+    std::vector<GeometryPair> pairs;
+    std::vector<PairKey> keys;
+    pairs.reserve(geometry_pairs_.size() + fresh.size());
+    keys.reserve(pairs.capacity());
+    auto kept = [&](std::size_t k) {
+      const GeometryPair& p = geometry_pairs_[k];
+      return !redo[p.geometry] && (is_moved == nullptr || !is_moved[p.clump]);
+    };
+    std::size_t a = 0, b = 0;
+    const std::size_t na = geometry_pairs_.size(), nb = fresh.size();
+    while (true) {
+      while (a < na && !kept(a)) ++a;
+      if (a == na && b == nb) break;
+      if (b == nb || (a < na && geometry_keys_[a] < fresh_keys[b])) {
+        pairs.push_back(geometry_pairs_[a]);
+        keys.push_back(geometry_keys_[a++]);
+      } else {
+        pairs.push_back(fresh[b]);
+        keys.push_back(fresh_keys[b++]);
+      }
+    }
+    fresh.swap(pairs);
+    fresh_keys.swap(keys);
+  }
+  geometry_pairs_.swap(fresh);
+  geometry_keys_.swap(fresh_keys);
+  MakeRanges(geometry_keys_, geometry_ranges_);
   geometry_reference_.resize(geometries.size());
   for (std::size_t g = 0; g < geometries.size(); ++g)
     geometry_reference_[g] = geometries[g].position;

@@ -92,7 +92,8 @@ class NeighborList {
                     const PairClassTable& classes, const std::vector<std::string>& material_names,
                     std::span<const int> moved);
   // Rebuilds the sphere-geometry pairs only (after a geometry moved); the clumps must be the
-  // same as at the last Build().
+  // same as at the last Build(). The pairs of the geometries that have not moved since the last
+  // geometry build are kept (a scan would find the same ones).
   void BuildGeometry(const particles::ParticleStore& store,
                      std::span<const geometry::Geometry> geometries, const PairClassTable& classes,
                      const std::vector<std::string>& material_names);
@@ -126,6 +127,15 @@ class NeighborList {
   void AddSpherePairs(const particles::ParticleStore& store, const PairClassTable& classes,
                       const std::vector<std::string>& material_names, const BodyPair& bp,
                       std::vector<SpherePair>& pairs, std::vector<PairKey>& keys) const;
+
+  // The sphere-geometry pairs: every clump against the geometries that moved since the last
+  // geometry build (all of them without a previous build), and the clumps in `moved` (flagged
+  // in is_moved, null when none) against the others, whose other pairs are kept.
+  void UpdateGeometryPairs(const particles::ParticleStore& store,
+                           std::span<const geometry::Geometry> geometries,
+                           const PairClassTable& classes,
+                           const std::vector<std::string>& material_names,
+                           std::span<const int> moved, const char* is_moved);
 
   std::size_t num_body_pairs_ = 0;         // clump pairs of the last full build
   std::size_t cached_pairs_at_build_ = 0;  // Bullet's pair cache after the last full build

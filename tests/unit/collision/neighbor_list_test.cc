@@ -213,6 +213,67 @@ TEST(NeighborListPartial, KeepsEveryPairThatCanTouch) {
   EXPECT_EQ(list.num_builds(), 4);
 }
 
+// After a partial build only the moved clumps are scanned against a resting geometry, and
+// after a geometry build only the geometry that moved against every clump; the lists must be
+// those of a scan of everything: every sphere within the skin of a geometry at its reference
+// centre, once, in key order.
+TEST(NeighborListPartial, GeometryPairsAreThoseOfAFullScan) {
+  ParticleStore store = RandomClumps(500, kLo, kHi, 17);
+  store.UpdateSphereWorld();
+  std::vector<geometry::Geometry> geoms(3);
+  geoms[0].shape = geometry::Shape::Plane();
+  geoms[0].position = Vec3(0, 0, 0.01);
+  geoms[1].shape = geometry::Shape::InfiniteCylinder(0.03);
+  geoms[1].rotation = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3::UnitY()).toRotationMatrix();
+  geoms[1].position = Vec3(0.06, 0, 0.09);
+  geoms[2].shape = geometry::Shape::ConeProbe(0.006, 30 * kPi / 180, 0.05);
+  geoms[2].position = Vec3(0.05, 0.099, 0.02);
+  Broadphase bp(PeriodicBox(BroadphaseAlgorithm::kDynamicTree));
+  bp.SyncBodies(store);
+  const double skin = 0.001, L = 0.1;
+  NeighborList list({skin, 0.001});
+  PairClassTable classes{1, {0}};
+  list.Build(store, geoms, bp, classes, {"soil"});
+  auto expect_full_scan = [&](const char* what) {
+    std::set<std::tuple<int, int, int>> expected;
+    for (std::size_t s = 0; s < store.NumSpheres(); ++s) {
+      for (int g = 0; g < 3; ++g) {
+        const Vec3 c = list.sphere_reference()[s];
+        const int image = static_cast<int>(std::lround((geoms[g].position.y() - c.y()) / L));
+        const Vec3 shifted = c + Vec3(0, g == 2 ? image * L : 0, 0);
+        if (geoms[g].DistanceWorld(shifted).distance - store.sphere_radius[s] < skin) {
+          expected.insert({static_cast<int>(s), g, g == 2 ? image : 0});
+        }
+      }
+    }
+    std::set<std::tuple<int, int, int>> found;
+    for (const auto& p : list.geometry_pairs()) found.insert({p.sphere, p.geometry, p.image});
+    EXPECT_EQ(found.size(), list.geometry_pairs().size()) << what << ": duplicate pairs";
+    EXPECT_EQ(found, expected) << what;
+    EXPECT_TRUE(std::is_sorted(list.geometry_keys().begin(), list.geometry_keys().end())) << what;
+    EXPECT_EQ(list.geometry_keys().size(), list.geometry_pairs().size());
+  };
+  expect_full_scan("full build");
+  Rng rng(3);
+  for (int round = 0; round < 4; ++round) {
+    // A fifth of the clumps jump by up to three skins; the probe moves in every other round.
+    std::vector<int> moved;
+    for (std::size_t i = round % 5; i < store.NumClumps(); i += 5) {
+      store.position[i] += Vec3(rng.Uniform(-3 * skin, 3 * skin), rng.Uniform(-3 * skin, 3 * skin),
+                                rng.Uniform(-3 * skin, 3 * skin));
+      moved.push_back(static_cast<int>(i));
+    }
+    store.UpdateSphereWorld();
+    if (round % 2 == 1) geoms[2].position += Vec3(0.0004, 0, -0.0007);
+    ASSERT_TRUE(list.BuildPartial(store, geoms, bp, classes, {"soil"}, moved));
+    expect_full_scan("partial build");
+    geoms[2].position.z() -= 0.0006;
+    ASSERT_EQ(list.NeedsRebuild(store, geoms), NeighborList::Rebuild::kGeometry);
+    list.BuildGeometry(store, geoms, classes, {"soil"});
+    expect_full_scan("geometry build");
+  }
+}
+
 // Moved proxies add their pairs to Bullet's pair cache, and only a full build drops the stale
 // ones: after enough partial rebuilds the cache has grown by half and the next one declines, so
 // the cache stays bounded however long partial rebuilds go on.
