@@ -7,13 +7,13 @@
 
 namespace seedbed::contact {
 
-void PairForces::Reset(std::size_t n, bool with_power) {
-  force.assign(n, Vec3::Zero());
-  torque_a.assign(n, Vec3::Zero());
-  torque_b.assign(n, Vec3::Zero());
-  rolling_a.assign(n, 0.0);
-  rolling_b.assign(with_power ? 0 : n, 0.0);  // geometry pairs (with power) need no rolling_b
-  power.assign(with_power ? n : 0, 0.0);
+void PairForces::Resize(std::size_t n, bool with_power) {
+  force.resize(n);
+  torque_a.resize(n);
+  torque_b.resize(n);
+  rolling_a.resize(n);
+  rolling_b.resize(with_power ? 0 : n);  // geometry pairs (with power) need no rolling_b
+  power.resize(with_power ? n : 0);
 }
 
 namespace {
@@ -133,17 +133,18 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
                               PairForces& sphere_forces, PairForces& geometry_forces) const {
   const auto& pairs = list.sphere_pairs();
   const auto& gpairs = list.geometry_pairs();
-  // After a rebuild the pair indices mean other pairs: start from zero results. A rebuild of the
-  // geometry pairs alone (every full or partial build does one too) keeps the sphere pairs.
+  // After a rebuild the pair indices mean other pairs: every result is written this pass, zero
+  // for a pair not touching (in the threads' loop rather than a serial clear). Otherwise only
+  // the results of pairs touching now or last step change. A rebuild of the geometry pairs
+  // alone (every full or partial build does one too) keeps the sphere pairs.
   const std::int64_t sphere_generation = list.num_builds();
   const std::int64_t geometry_generation = list.num_geometry_builds();
-  if (sphere_generation != sphere_forces.generation || pairs.size() != sphere_forces.force.size()) {
-    sphere_forces.Reset(pairs.size(), false);
-  }
-  if (geometry_generation != geometry_forces.generation ||
-      gpairs.size() != geometry_forces.force.size()) {
-    geometry_forces.Reset(gpairs.size(), true);
-  }
+  const bool fresh =
+      sphere_generation != sphere_forces.generation || pairs.size() != sphere_forces.force.size();
+  const bool gfresh = geometry_generation != geometry_forces.generation ||
+                      gpairs.size() != geometry_forces.force.size();
+  if (fresh) sphere_forces.Resize(pairs.size(), false);
+  if (gfresh) geometry_forces.Resize(gpairs.size(), true);
   sphere_forces.generation = sphere_generation;
   geometry_forces.generation = geometry_generation;
   const Vec3 period = list.Period();
@@ -175,8 +176,9 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         ContactState& s = blk.states[n];
         if (!SphereContact(store, pairs[k], period, dt, s, blk.arm_a[n], blk.arm_b[n])) {
           // Results of a pair not touching last step are zero already.
-          if (sphere_history.Active(k)) {
-            sphere_history.Reset(k);
+          const bool was_touching = sphere_history.Active(k);
+          if (was_touching) sphere_history.Reset(k);
+          if (was_touching || fresh) {
             sphere_forces.force[k].setZero();
             sphere_forces.torque_a[k].setZero();
             sphere_forces.torque_b[k].setZero();
@@ -219,8 +221,9 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         ContactState& s = blk.states[n];
         if (!GeometryContact(store, geometries[p.geometry], p, period, dt, s, blk.arm_a[n],
                              blk.arm_b[n])) {
-          if (geometry_history.Active(k)) {
-            geometry_history.Reset(k);
+          const bool was_touching = geometry_history.Active(k);
+          if (was_touching) geometry_history.Reset(k);
+          if (was_touching || gfresh) {
             geometry_forces.force[k].setZero();
             geometry_forces.torque_a[k].setZero();
             geometry_forces.torque_b[k].setZero();

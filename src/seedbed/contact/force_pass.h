@@ -31,7 +31,8 @@ struct PairForces {
   std::vector<double> rolling_b;  // on side b (sphere pairs only; geometry is not turned by it)
   std::vector<double> power;      // geometry pairs: power the geometry delivers to the particle [W]
   std::int64_t generation = -1;   // the neighbour-list build these results belong to
-  void Reset(std::size_t n, bool with_power);
+  // n entries, their values undefined until the next ForcePass::Run writes them all.
+  void Resize(std::size_t n, bool with_power);
 };
 
 struct ForcePassStats {

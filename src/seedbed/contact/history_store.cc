@@ -13,33 +13,54 @@ void HistoryStore::SetStride(int stride) {
 }
 
 void HistoryStore::Remap(std::span<const collision::PairKey> keys) {
-  std::vector<double> values(keys.size() * stride_, 0.0);
-  std::vector<std::uint8_t> active(keys.size(), 0);
-  // Merge of the old (sorted) keys and the pending restored entries into the new list.
-  auto place = [&](const std::vector<collision::PairKey>& from, auto get_values, auto is_active) {
-    std::size_t j = 0;
-    for (std::size_t i = 0; i < from.size(); ++i) {
-      if (!is_active(i)) continue;
-      while (j < keys.size() && keys[j] < from[i]) ++j;
-      if (j == keys.size()) break;
-      if (keys[j] == from[i]) {
-        std::copy_n(get_values(i), stride_, values.data() + j * stride_);
-        active[j] = 1;
+  const std::size_t n = keys.size();
+  const std::size_t stride = static_cast<std::size_t>(stride_);
+  spare_values_.resize(n * stride);
+  spare_active_.resize(n);
+  // Each new key looks for itself in the old (sorted) list: a merge, cut into chunks of the new
+  // list that start with a binary search in the old one, so the threads share it. The result
+  // does not depend on the cut.
+  constexpr std::size_t kChunk = 8192;
+  const auto n_chunks = static_cast<std::int64_t>((n + kChunk - 1) / kChunk);
+#pragma omp parallel for schedule(static) if (n_chunks > 1)
+  for (std::int64_t c = 0; c < n_chunks; ++c) {
+    const std::size_t lo = static_cast<std::size_t>(c) * kChunk;
+    const std::size_t hi = std::min(n, lo + kChunk);
+    std::size_t i = static_cast<std::size_t>(
+        std::lower_bound(keys_.begin(), keys_.end(), keys[lo]) - keys_.begin());
+    for (std::size_t j = lo; j < hi; ++j) {
+      while (i < keys_.size() && keys_[i] < keys[j]) ++i;
+      double* to = spare_values_.data() + j * stride;
+      if (i < keys_.size() && keys_[i] == keys[j] && active_[i]) {
+        std::copy_n(values_.data() + i * stride, stride, to);
+        spare_active_[j] = 1;
+      } else {
+        std::fill_n(to, stride, 0.0);
+        spare_active_[j] = 0;
       }
     }
-  };
-  place(
-      keys_, [&](std::size_t i) { return values_.data() + i * stride_; },
-      [&](std::size_t i) { return active_[i] != 0; });
+  }
+  values_.swap(spare_values_);
+  active_.swap(spare_active_);
+  keys_.resize(n);
+#pragma omp parallel for schedule(static) if (n_chunks > 1)
+  for (std::int64_t c = 0; c < n_chunks; ++c) {
+    const std::size_t lo = static_cast<std::size_t>(c) * kChunk;
+    std::copy(keys.begin() + lo, keys.begin() + std::min(n, lo + kChunk), keys_.begin() + lo);
+  }
+  // Restored entries (after a checkpoint) go to their keys.
   if (!pending_.keys.empty()) {
-    place(
-        pending_.keys, [&](std::size_t i) { return pending_.values.data() + i * stride_; },
-        [](std::size_t) { return true; });
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < pending_.keys.size(); ++i) {
+      while (j < n && keys_[j] < pending_.keys[i]) ++j;
+      if (j == n) break;
+      if (keys_[j] == pending_.keys[i]) {
+        std::copy_n(pending_.values.data() + i * stride, stride, values_.data() + j * stride);
+        active_[j] = 1;
+      }
+    }
     pending_ = {};
   }
-  keys_.assign(keys.begin(), keys.end());
-  values_ = std::move(values);
-  active_ = std::move(active);
 }
 
 void HistoryStore::Reset(std::size_t i) {

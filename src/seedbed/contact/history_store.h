@@ -52,6 +52,9 @@ class HistoryStore {
   std::vector<collision::PairKey> keys_;
   std::vector<double> values_;
   std::vector<std::uint8_t> active_;
+  // The buffers of the previous remap, reused by the next (Remap needs both at once anyway).
+  std::vector<double> spare_values_;
+  std::vector<std::uint8_t> spare_active_;
   Entries pending_;
 };
 

@@ -1,0 +1,119 @@
+#include "seedbed/contact/history_store.h"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <vector>
+
+namespace seedbed::contact {
+namespace {
+
+using collision::PairKey;
+
+PairKey Key(std::uint64_t a, std::uint64_t b) { return {0, a, b}; }
+
+// Keys 0, step, 2 step, ... below n * step: pair (i, i + 1) for the i listed.
+std::vector<PairKey> Keys(std::uint64_t n, std::uint64_t step, std::uint64_t offset = 0) {
+  std::vector<PairKey> keys;
+  for (std::uint64_t i = 0; i < n; ++i)
+    keys.push_back(Key(offset + i * step, offset + i * step + 1));
+  return keys;
+}
+
+// An entry's slots carry its key, so where each one went can be read back.
+void Fill(HistoryStore& h, const std::vector<PairKey>& keys, int every) {
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    if (i % every != 0) continue;
+    h.SetActive(i);
+    for (int s = 0; s < h.stride(); ++s) h.Slots(i)[s] = static_cast<double>(keys[i].a) + 0.25 * s;
+  }
+}
+
+TEST(HistoryStore, RemapCarriesActiveEntriesByKeyAndStartsNewOnesAtZero) {
+  HistoryStore h(3);
+  const auto first = Keys(10, 2);  // a = 0, 2, ..., 18
+  h.Remap(first);
+  Fill(h, first, 1);
+  h.Reset(4);  // a = 8 ends: zeroed and inactive
+  EXPECT_EQ(h.NumActive(), 9u);
+  // The new list drops a = 0 and 2, keeps the rest and adds the odd ones in between.
+  std::vector<PairKey> next;
+  for (std::uint64_t a = 3; a < 22; ++a) next.push_back(Key(a, a + 1));
+  h.Remap(next);
+  ASSERT_EQ(h.size(), next.size());
+  for (std::size_t i = 0; i < next.size(); ++i) {
+    const std::uint64_t a = next[i].a;
+    const bool carried = a % 2 == 0 && a <= 18 && a != 8;
+    EXPECT_EQ(h.Active(i), carried) << "a = " << a;
+    for (int s = 0; s < 3; ++s) {
+      EXPECT_EQ(h.Slots(i)[s], carried ? static_cast<double>(a) + 0.25 * s : 0.0) << "a = " << a;
+    }
+  }
+  EXPECT_EQ(h.NumActive(), 7u);  // 4, 6, 10, 12, 14, 16, 18
+}
+
+// The merge is cut into chunks of 8192 new keys that the threads share; the result must not
+// depend on the cut or on the number of threads, including chunks that start before, inside and
+// after the old list.
+TEST(HistoryStore, RemapOfManyKeysIsTheSameOnOneAndTwoThreads) {
+  const auto old_keys = Keys(30000, 3, 5000);  // a = 5000, 5003, ...
+  const auto new_keys = Keys(50000, 2);        // a = 0, 2, ... 99998
+  std::vector<std::vector<double>> slots;
+  std::vector<std::vector<bool>> active;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    HistoryStore h(2);
+    h.Remap(old_keys);
+    Fill(h, old_keys, 2);
+    h.Remap(new_keys);
+    std::vector<double> s;
+    std::vector<bool> a;
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      a.push_back(h.Active(i));
+      s.insert(s.end(), h.Slots(i), h.Slots(i) + 2);
+    }
+    slots.push_back(s);
+    active.push_back(a);
+    // Carried: a in both lists (a = 5000 + 3 i even: i even) and active (i even).
+    EXPECT_EQ(h.NumActive(), 15000u);
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      if (!h.Active(i)) continue;
+      EXPECT_EQ(h.Slots(i)[1], static_cast<double>(new_keys[i].a) + 0.25);
+    }
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(slots[0], slots[1]);
+  EXPECT_EQ(active[0], active[1]);
+}
+
+TEST(HistoryStore, RestoredEntriesArePlacedByTheNextRemap) {
+  HistoryStore h(2);
+  HistoryStore::Entries e;
+  e.keys = {Key(4, 5), Key(9, 10), Key(30, 31)};  // the last is not in the new list
+  e.values = {1, 2, 3, 4, 5, 6};
+  h.Restore(e);
+  const auto keys = Keys(12, 1);  // a = 0 .. 11
+  h.Remap(keys);
+  EXPECT_EQ(h.NumActive(), 2u);
+  EXPECT_TRUE(h.Active(4));
+  EXPECT_TRUE(h.Active(9));
+  EXPECT_EQ(h.Slots(4)[0], 1);
+  EXPECT_EQ(h.Slots(9)[1], 4);
+  const auto back = h.ActiveEntries();
+  EXPECT_EQ(back.keys, (std::vector<PairKey>{Key(4, 5), Key(9, 10)}));
+  EXPECT_EQ(back.values, (std::vector<double>{1, 2, 3, 4}));
+}
+
+TEST(HistoryStore, RestoreRejectsMismatchedOrUnsortedEntries) {
+  HistoryStore h(2);
+  HistoryStore::Entries e;
+  e.keys = {Key(1, 2)};
+  e.values = {1};
+  EXPECT_THROW(h.Restore(e), std::exception);
+  e.keys = {Key(3, 4), Key(1, 2)};
+  e.values = {1, 2, 3, 4};
+  EXPECT_THROW(h.Restore(e), std::exception);
+}
+
+}  // namespace
+}  // namespace seedbed::contact
