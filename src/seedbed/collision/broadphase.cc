@@ -118,7 +118,12 @@ struct Broadphase::Impl {
     Clear();
     world.reset();
     if (options.algorithm == BroadphaseAlgorithm::kDynamicTree) {
-      broadphase = std::make_unique<btDbvtBroadphase>();
+      auto tree = std::make_unique<btDbvtBroadphase>();
+      // A moved or new proxy is collided with the others at the next calculateOverlappingPairs
+      // (the full build, which alone reads the pair cache), not at every move: partial builds
+      // query the tree directly and have no use for the pairs a move would add.
+      tree->m_deferedcollide = true;
+      broadphase = std::move(tree);
       capacity = std::numeric_limits<int>::max();
     } else {
       capacity = std::max(1024, 2 * needed);

@@ -274,24 +274,24 @@ TEST(NeighborListPartial, GeometryPairsAreThoseOfAFullScan) {
   }
 }
 
-// Moved proxies add their pairs to Bullet's pair cache, and only a full build drops the stale
-// ones: after enough partial rebuilds the cache has grown by half and the next one declines, so
-// the cache stays bounded however long partial rebuilds go on.
-TEST(NeighborListPartial, BulletsPairCacheStaysBounded) {
+// Bullet collides a moved proxy at the next full build, not when it moves (deferred collide):
+// partial builds, which query the tree, add nothing to its pair cache, and a full build after
+// many of them still finds every pair within the skin (brute force over all sphere pairs and
+// periodic images).
+TEST(NeighborListPartial, PartialBuildsAddNoCachedPairsAndTheNextFullBuildFindsAll) {
   ParticleStore store = RandomClumps(600, kLo, kHi, 13);
   store.UpdateSphereWorld();
   Broadphase bp(PeriodicBox(BroadphaseAlgorithm::kDynamicTree));
   bp.SyncBodies(store);
-  const double skin = 0.001;
+  const double skin = 0.001, L = 0.1;
   NeighborList list({skin, 0.001});
   PairClassTable classes{1, {0}};
   list.Build(store, {}, bp, classes, {"soil"});
-  const std::size_t after_build = bp.NumCachedPairs();
+  std::size_t after_build = bp.NumCachedPairs();
   Rng rng(21);
-  int declined = 0;
-  std::size_t largest = 0;
+  int partial = 0;
   for (int round = 0; round < 60; ++round) {
-    // A tenth of the clumps wander off by a few millimetres each round.
+    // A tenth of the clumps wander off by a few millimetres each round (some across the seam).
     std::vector<int> moved;
     for (std::size_t i = round % 10; i < store.NumClumps(); i += 10) {
       store.position[i] +=
@@ -299,16 +299,33 @@ TEST(NeighborListPartial, BulletsPairCacheStaysBounded) {
       moved.push_back(static_cast<int>(i));
     }
     store.UpdateSphereWorld();
-    if (!list.BuildPartial(store, {}, bp, classes, {"soil"}, moved)) {
-      ++declined;
+    if (list.BuildPartial(store, {}, bp, classes, {"soil"}, moved)) {
+      ++partial;
+      EXPECT_LE(bp.NumCachedPairs(), after_build) << "round " << round;
+    } else {
       list.Build(store, {}, bp, classes, {"soil"});
+      after_build = bp.NumCachedPairs();
     }
-    largest = std::max(largest, bp.NumCachedPairs());
   }
-  EXPECT_GT(declined, 0);
-  // The bound plus what one round adds (without it the cache reaches about 1.9 times its size
-  // after a full build in these 60 rounds).
-  EXPECT_LT(largest, after_build * 8 / 5 + 1024) << "after a full build: " << after_build;
+  EXPECT_GT(partial, 50);
+  list.Build(store, {}, bp, classes, {"soil"});
+  std::set<std::tuple<int, int, int>> expected;
+  for (std::size_t p = 0; p < store.NumSpheres(); ++p) {
+    for (std::size_t q = 0; q < store.NumSpheres(); ++q) {
+      const int A = store.sphere_clump[p], B = store.sphere_clump[q];
+      if (store.id[A] >= store.id[B]) continue;
+      const Vec3 d0 = store.sphere_world[q].centre - store.sphere_world[p].centre;
+      const int image = -static_cast<int>(std::lround(d0.y() / L));
+      const Vec3 d = d0 + Vec3(0, image * L, 0);
+      const double reach = store.sphere_radius[p] + store.sphere_radius[q] + skin;
+      if (d.squaredNorm() < reach * reach)
+        expected.insert({static_cast<int>(p), static_cast<int>(q), image});
+    }
+  }
+  std::set<std::tuple<int, int, int>> found;
+  for (const auto& sp : list.sphere_pairs()) found.insert({sp.sphere_a, sp.sphere_b, sp.image});
+  EXPECT_EQ(found.size(), list.sphere_pairs().size()) << "duplicate pairs";
+  EXPECT_EQ(found, expected);
 }
 
 // Sweep-and-prune has no box query: the partial build declines and changes nothing.
