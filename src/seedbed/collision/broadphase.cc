@@ -1,6 +1,7 @@
 #include "seedbed/collision/broadphase.h"
 
 #include <BulletCollision/BroadphaseCollision/btDbvtBroadphase.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -301,40 +302,59 @@ std::size_t Broadphase::FindPairsOf(std::span<const Aabb> boxes, std::span<const
   // Moving a proxy also adds its new pairs to Bullet's pair cache (the tree finds them as it
   // goes); the next FindPairs drops the stale ones.
   for (int i : changed) m.Update(i, boxes[i], ghost_margin);
+  // The queries only read the tree (Bullet's box query keeps its stack locally), so the threads
+  // share them, each a contiguous block of the moved clumps; the pairs are visited in that
+  // order afterwards, the order of one thread.
   struct Collect : btBroadphaseAabbCallback {
     std::vector<const btBroadphaseProxy*> hits;
     bool process(const btBroadphaseProxy* proxy) override {
       hits.push_back(proxy);
       return true;
     }
-  } collect;
-  std::size_t found = 0;
-  for (int i : moved) {
-    const Body& body = m.clumps[i];
-    for (const btBroadphaseProxy* own : {body.proxy, body.ghost}) {
-      if (!own) continue;
-      const bool own_ghost = own == body.ghost;
-      int self, image_a;
-      Aabb box_a;
-      m.Describe(own, self, image_a, box_a);
-      collect.hits.clear();
-      m.broadphase->aabbTest(ToBt(box_a.lo), ToBt(box_a.hi), collect);
-      for (const btBroadphaseProxy* other : collect.hits) {
-        BodyPair p;
-        Aabb box_b;
-        m.Describe(other, p.b, p.image_b, box_b);
-        const int j = p.b;
-        // The clump itself, ghost against ghost (FindPairs' collision groups), and the pairs
-        // of two moved clumps from the second of them are left out.
-        if (j == i || (own_ghost && DecodeGhost(other->m_clientObject))) continue;
-        if (is_moved[j] && j < i) continue;
-        if (!box_a.Overlaps(box_b)) continue;
-        p.a = i, p.image_a = image_a;
-        if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
-        visit(p);
-        ++found;
+  };
+  const int n = static_cast<int>(moved.size());
+  std::vector<std::vector<BodyPair>> blocks;
+#pragma omp parallel if (n > 128)
+  {
+    const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+#pragma omp single
+    blocks.resize(threads);
+    Collect collect;
+    std::vector<BodyPair>& out = blocks[t];
+    const int lo = static_cast<int>(static_cast<std::int64_t>(n) * t / threads);
+    const int hi = static_cast<int>(static_cast<std::int64_t>(n) * (t + 1) / threads);
+    for (int k = lo; k < hi; ++k) {
+      const int i = moved[k];
+      const Body& body = m.clumps[i];
+      for (const btBroadphaseProxy* own : {body.proxy, body.ghost}) {
+        if (!own) continue;
+        const bool own_ghost = own == body.ghost;
+        int self, image_a;
+        Aabb box_a;
+        m.Describe(own, self, image_a, box_a);
+        collect.hits.clear();
+        m.broadphase->aabbTest(ToBt(box_a.lo), ToBt(box_a.hi), collect);
+        for (const btBroadphaseProxy* other : collect.hits) {
+          BodyPair p;
+          Aabb box_b;
+          m.Describe(other, p.b, p.image_b, box_b);
+          const int j = p.b;
+          // The clump itself, ghost against ghost (FindPairs' collision groups), and the pairs
+          // of two moved clumps from the second of them are left out.
+          if (j == i || (own_ghost && DecodeGhost(other->m_clientObject))) continue;
+          if (is_moved[j] && j < i) continue;
+          if (!box_a.Overlaps(box_b)) continue;
+          p.a = i, p.image_a = image_a;
+          if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
+          out.push_back(p);
+        }
       }
     }
+  }
+  std::size_t found = 0;
+  for (const auto& block : blocks) {
+    for (const BodyPair& p : block) visit(p);
+    found += block.size();
   }
   return found;
 }

@@ -1,6 +1,7 @@
 #include "seedbed/collision/neighbor_list.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <set>
@@ -326,6 +327,39 @@ TEST(NeighborListPartial, PartialBuildsAddNoCachedPairsAndTheNextFullBuildFindsA
   for (const auto& sp : list.sphere_pairs()) found.insert({sp.sphere_a, sp.sphere_b, sp.image});
   EXPECT_EQ(found.size(), list.sphere_pairs().size()) << "duplicate pairs";
   EXPECT_EQ(found, expected);
+}
+
+// The threads share the tree queries of a partial build: with more moved clumps than one
+// thread takes alone, one and two threads give the same lists, pair for pair.
+TEST(NeighborListPartial, PartialBuildIsTheSameOnOneAndTwoThreads) {
+  std::vector<std::vector<std::tuple<int, int, int, int, int>>> lists;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    ParticleStore store = RandomClumps(3000, kLo, Vec3(0.24, 0.1, 0.16), 29);
+    store.UpdateSphereWorld();
+    Broadphase bp(PeriodicBox(BroadphaseAlgorithm::kDynamicTree));
+    bp.SyncBodies(store);
+    NeighborList list({0.001, 0.001});
+    PairClassTable classes{1, {0}};
+    list.Build(store, {}, bp, classes, {"soil"});
+    Rng rng(4);
+    std::vector<int> moved;
+    for (std::size_t i = 0; i < store.NumClumps(); i += 5) {
+      store.position[i] +=
+          Vec3(rng.Uniform(-0.003, 0.003), rng.Uniform(-0.003, 0.003), rng.Uniform(-0.003, 0.003));
+      moved.push_back(static_cast<int>(i));
+    }
+    store.UpdateSphereWorld();
+    ASSERT_GT(moved.size(), 128u);
+    ASSERT_TRUE(list.BuildPartial(store, {}, bp, classes, {"soil"}, moved));
+    std::vector<std::tuple<int, int, int, int, int>> pairs;
+    for (const auto& p : list.sphere_pairs())
+      pairs.push_back({p.sphere_a, p.sphere_b, p.clump_a, p.clump_b, p.image});
+    lists.push_back(pairs);
+  }
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_GT(lists[0].size(), 1000u);
+  EXPECT_EQ(lists[0], lists[1]);
 }
 
 // Sweep-and-prune has no box query: the partial build declines and changes nothing.
