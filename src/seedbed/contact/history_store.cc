@@ -15,8 +15,10 @@ void HistoryStore::SetStride(int stride) {
 void HistoryStore::Remap(std::span<const collision::PairKey> keys) {
   const std::size_t n = keys.size();
   const std::size_t stride = static_cast<std::size_t>(stride_);
-  spare_values_.resize(n * stride);
-  spare_active_.resize(n);
+  // Fresh buffers, filled below (the old ones are freed at the end: keeping them for the next
+  // remap would add their size to the peak memory of everything else).
+  decltype(values_) values(n * stride);
+  decltype(active_) active(n);
   // Each new key looks for itself in the old (sorted) list: a merge, cut into chunks of the new
   // list that start with a binary search in the old one, so the threads share it. The result
   // does not depend on the cut.
@@ -30,18 +32,18 @@ void HistoryStore::Remap(std::span<const collision::PairKey> keys) {
         std::lower_bound(keys_.begin(), keys_.end(), keys[lo]) - keys_.begin());
     for (std::size_t j = lo; j < hi; ++j) {
       while (i < keys_.size() && keys_[i] < keys[j]) ++i;
-      double* to = spare_values_.data() + j * stride;
+      double* to = values.data() + j * stride;
       if (i < keys_.size() && keys_[i] == keys[j] && active_[i]) {
         std::copy_n(values_.data() + i * stride, stride, to);
-        spare_active_[j] = 1;
+        active[j] = 1;
       } else {
         std::fill_n(to, stride, 0.0);
-        spare_active_[j] = 0;
+        active[j] = 0;
       }
     }
   }
-  values_.swap(spare_values_);
-  active_.swap(spare_active_);
+  values_.swap(values);
+  active_.swap(active);
   keys_.resize(n);
 #pragma omp parallel for schedule(static) if (n_chunks > 1)
   for (std::int64_t c = 0; c < n_chunks; ++c) {

@@ -11,12 +11,35 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "seedbed/collision/contact_key.h"
 
 namespace seedbed::contact {
+
+// An allocator whose vectors leave new elements of trivial types uninitialized (every element
+// is written before it is read): Remap fills a fresh buffer on the threads, with no serial
+// zeroing first.
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+  using std::allocator<T>::allocator;
+  template <class U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
 
 class HistoryStore {
  public:
@@ -50,11 +73,8 @@ class HistoryStore {
  private:
   int stride_;
   std::vector<collision::PairKey> keys_;
-  std::vector<double> values_;
-  std::vector<std::uint8_t> active_;
-  // The buffers of the previous remap, reused by the next (Remap needs both at once anyway).
-  std::vector<double> spare_values_;
-  std::vector<std::uint8_t> spare_active_;
+  std::vector<double, UninitializedAllocator<double>> values_;
+  std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>> active_;
   Entries pending_;
 };
 
