@@ -6,14 +6,15 @@
 # a slice. Writes out/convergence/ and prints the table.
 #   scripts/convergence_study.sh [--threads N]
 # Environment: DEPTHS (default "40 100"), VARIANTS (default: all, cheapest first), SEEDBED (the
-# binary, default build/bin/seedbed). Finished passes are skipped; an interrupted bed resumes
-# from its checkpoint.
+# binary, default build/bin/seedbed), OUT (default out/convergence), SEEDS (default none: one bed
+# per variant, of the config's seed; else each variant once per seed, as VARIANT_sN with
+# --set seed=N). Finished passes are skipped; an interrupted bed resumes from its checkpoint.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 threads=${2:-0}
 seedbed=${SEEDBED:-build/bin/seedbed}
 depths=${DEPTHS:-40 100}
-out=out/convergence
+out=${OUT:-out/convergence}
 mkdir -p "$out"
 p19="--set probes.count=19"
 shallow="--set bed.depth_m=0.2"
@@ -56,16 +57,23 @@ all="shallow shallow_p19 shallow_dt2_p19 base base_p19 shallow_seed2_p19 shallow
 all="$all shallow_wide2 shallow_wide2_p19 shallow_long shallow_wide shallow_seed2 base_dt2 base_dt_rayleigh"
 all="$all base_probe_dt shallow_probe_dt shallow_long_probe_dt base_approach1um deep base_seed2"
 for name in ${VARIANTS:-$all}; do
-  bed="$out/${bed_of[$name]:-$name}.bed.h5"
-  resume=""
-  [[ -f "${bed%.h5}.run.checkpoint.h5" ]] && resume="--resume"
-  [[ -f "$bed" ]] || $seedbed bed configs/slice.yaml ${variants[$name]} --threads "$threads" \
-    --out "$bed" $resume
-  for depth in $depths; do
-    pass="$out/$name.h$depth.h5"
-    done_pass "$pass" && continue
-    $seedbed compact configs/slice.yaml ${variants[$name]} --bed "$bed" \
-      --speed 1.0 --depth "$depth" --threads "$threads" --out "$pass"
+  for seed in ${SEEDS:-none}; do
+    args=${variants[$name]}
+    suffix=""
+    if [[ $seed != none ]]; then
+      args="$args --set seed=$seed"
+      suffix="_s$seed"
+    fi
+    bed="$out/${bed_of[$name]:-$name}$suffix.bed.h5"
+    resume=""
+    [[ -f "${bed%.h5}.run.checkpoint.h5" ]] && resume="--resume"
+    [[ -f "$bed" ]] || $seedbed bed configs/slice.yaml $args --threads "$threads" --out "$bed" $resume
+    for depth in $depths; do
+      pass="$out/$name$suffix.h$depth.h5"
+      done_pass "$pass" && continue
+      $seedbed compact configs/slice.yaml $args --bed "$bed" \
+        --speed 1.0 --depth "$depth" --threads "$threads" --out "$pass"
+    done
   done
 done
 /usr/bin/python3 scripts/convergence_table.py "$out"

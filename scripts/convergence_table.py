@@ -67,3 +67,64 @@ for name in names:
         print(f"paired {name} - {base} at h = {depth} mm: SC_i {100 * d.mean() / b['sc'].mean():+.1f} % "
               f"+- {100 * se / b['sc'].mean():.1f} % ({d.mean():+.1f} +- {se:.1f} kPa over "
               f"{len(d)} probes)")
+
+# Several beds per setting (SEEDS=... scripts/convergence_study.sh): VARIANT_sN.hDEPTH.h5 with
+# its bed VARIANT_sN.bed.h5 (or the bed of the variant it derives from). Per setting: every
+# bed's density, Fn0 and SC, then their mean, the standard deviation between beds and the
+# standard error of the mean, and the mean's change against the 0.2 m or 0.3 m slice's.
+import glob
+import re
+import statistics
+
+seeded = {}
+for path in sorted(glob.glob(f"{out}/*_s[0-9]*.h*.h5")):
+    m = re.match(r"(.+)_s(\d+)\.h(\d+)\.h5$", path.split("/")[-1])
+    if not m:
+        continue
+    name, seed, depth = m.group(1), int(m.group(2)), int(m.group(3))
+    try:
+        with h5py.File(path, "r") as f:
+            if "compaction" not in f:
+                continue
+            a = f["compaction"].attrs
+            row = dict(seed=seed, Fn0=float(a["Fn0_N"]), SC=float(a["SC_kPa"]),
+                       spheres=int(a["spheres"]))
+        with h5py.File(f"{out}/{name}_s{seed}.bed.h5", "r") as b:
+            row["density"] = float(b["extra/scenario/bed"].attrs["bulk_density_kg_m3"])
+    except (OSError, KeyError):
+        continue
+    seeded.setdefault((name, depth), []).append(row)
+
+def summary(values):
+    mean = statistics.fmean(values)
+    sd = statistics.stdev(values) if len(values) > 1 else float("nan")
+    return mean, sd, sd / math.sqrt(len(values))
+
+if seeded:
+    print()
+    print("| setting | h (mm) | beds | spheres | bulk density (kg/m3) | Fn0 per bed (N) | Fn0 mean "
+          "(N) | SD | SE | change | SC per bed (kPa) | SC mean (kPa) | SD | SE | change |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    means = {}
+    for (name, depth), rows in sorted(seeded.items()):
+        means[(name, depth)] = (summary([r["Fn0"] for r in rows]), summary([r["SC"] for r in rows]))
+    for (name, depth), rows in sorted(seeded.items()):
+        rows.sort(key=lambda r: r["seed"])
+        (fm, fsd, fse), (sm, ssd, sse) = means[(name, depth)]
+        ref = "shallow" if name.startswith("shallow") else "base"
+        b = means.get((ref, depth))
+        dF = dS = ""
+        if b and name != ref:
+            dF = f"{100 * (fm / b[0][0] - 1):+.1f} %"
+            dS = f"{100 * (sm / b[1][0] - 1):+.1f} %"
+            if len(rows) > 1 and not math.isnan(b[0][2]):  # the standard error of the change
+                dF += f" ± {100 * math.hypot(fse, b[0][2]) / b[0][0]:.1f} %"
+                dS += f" ± {100 * math.hypot(sse, b[1][2]) / b[1][0]:.1f} %"
+        dens = statistics.fmean(r["density"] for r in rows)
+        spheres = statistics.fmean(r["spheres"] for r in rows)
+        def num(x):
+            return "" if math.isnan(x) else f"{x:.0f}"
+        print(f"| {name} | {depth} | {len(rows)} | {spheres:.0f} | {dens:.0f} | "
+              f"{', '.join('%.0f' % r['Fn0'] for r in rows)} | {fm:.0f} | {num(fsd)} | {num(fse)} | "
+              f"{dF} | {', '.join('%.0f' % r['SC'] for r in rows)} | {sm:.0f} | {num(ssd)} | "
+              f"{num(sse)} | {dS} |")
