@@ -299,8 +299,8 @@ std::size_t Broadphase::FindPairsOf(std::span<const Aabb> boxes, std::span<const
   if (boxes.size() != m.clumps.size() || is_moved.size() != m.clumps.size()) {
     throw InternalError("Broadphase::FindPairsOf: clump count differs from SyncBodies");
   }
-  // Moving a proxy also adds its new pairs to Bullet's pair cache (the tree finds them as it
-  // goes); the next FindPairs drops the stale ones.
+  // The moved proxies are collided into Bullet's pair cache at the next FindPairs (deferred
+  // collide); here the tree is only queried.
   for (int i : changed) m.Update(i, boxes[i], ghost_margin);
   // The queries only read the tree (Bullet's box query keeps its stack locally), so the threads
   // share them, each a contiguous block of the moved clumps; the pairs are visited in that

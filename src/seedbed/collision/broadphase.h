@@ -90,8 +90,8 @@ class Broadphase {
                           double ghost_margin, const std::function<void(const BodyPair&)>& visit);
   // Whether FindPairsOf is available (sweep-and-prune has no fast box query).
   bool SupportsQueries() const;
-  // Pairs in Bullet's overlapping-pair cache. Moving a proxy adds its new pairs to it, and only
-  // FindPairs drops the stale ones, so between FindPairs calls it grows.
+  // Pairs in Bullet's overlapping-pair cache. With the tree, moved and new proxies are collided
+  // at the next FindPairs only (deferred collide), so FindPairsOf adds none.
   std::size_t NumCachedPairs() const;
 
   // Number of ghost proxies after the last FindPairs.

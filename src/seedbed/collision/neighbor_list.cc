@@ -82,6 +82,32 @@ void SortByKey(std::vector<Pair>& pairs, std::vector<PairKey>& keys,
   MakeRanges(keys, ranges);
 }
 
+// Replaces `pairs` and `keys` (sorted by key) by the pairs for which keep(k) holds merged with
+// `fresh` (sorted, no key of a kept pair among them): the sorted list a full sort would give.
+template <class Pair, class Keep>
+void MergeKept(std::vector<Pair>& pairs, std::vector<PairKey>& keys, const Keep& keep,
+               const std::vector<Pair>& fresh, const std::vector<PairKey>& fresh_keys) {
+  std::vector<Pair> merged;
+  std::vector<PairKey> merged_keys;
+  merged.reserve(pairs.size() + fresh.size());
+  merged_keys.reserve(merged.capacity());
+  std::size_t a = 0, b = 0;
+  const std::size_t na = pairs.size(), nb = fresh.size();
+  while (true) {
+    while (a < na && !keep(a)) ++a;
+    if (a == na && b == nb) break;
+    if (b == nb || (a < na && keys[a] < fresh_keys[b])) {
+      merged.push_back(pairs[a]);
+      merged_keys.push_back(keys[a++]);
+    } else {
+      merged.push_back(fresh[b]);
+      merged_keys.push_back(fresh_keys[b++]);
+    }
+  }
+  pairs.swap(merged);
+  keys.swap(merged_keys);
+}
+
 [[noreturn]] void MissingLaw(const std::vector<std::string>& names, int m1, int m2) {
   Fail("no contact law for materials '", names.at(m1), "' and '", names.at(m2),
        "' (add a contact.pairs entry with materials: [", names.at(m1), ", ", names.at(m2), "])");
@@ -163,7 +189,6 @@ void NeighborList::Build(const particles::ParticleStore& store,
         AddSpherePairs(store, classes, material_names, bp, sphere_pairs_, sphere_keys_);
       });
   SortByKey(sphere_pairs_, sphere_keys_, sphere_ranges_);
-  cached_pairs_at_build_ = broadphase.NumCachedPairs();
   ++num_builds_;
   geometry_reference_.clear();  // every clump has new boxes: scan every geometry
   UpdateGeometryPairs(store, geometries, classes, material_names, {}, nullptr);
@@ -208,11 +233,6 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
       proxy_boxes_.size() != clump_boxes_.size()) {
     return false;
   }
-  // Bullet's pair cache keeps the pairs of moved proxies until a full build drops the stale
-  // ones: bound it to half as much again as after the last full build.
-  if (broadphase.NumCachedPairs() > cached_pairs_at_build_ + cached_pairs_at_build_ / 2 + 1024) {
-    return false;
-  }
   const double half = 0.5 * options_.skin;
   const Vec3 slack = Vec3::Constant(options_.proxy_slack);
   const PeriodicAxis& per = broadphase.options().periodic;
@@ -253,27 +273,12 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
                          });
   std::vector<ClassRange> unused;
   SortByKey(fresh, fresh_keys, unused);
-  std::vector<SpherePair> pairs;
-  std::vector<PairKey> keys;
-  pairs.reserve(sphere_pairs_.size() + fresh.size());
-  keys.reserve(pairs.capacity());
-  std::size_t a = 0, b = 0;
-  const std::size_t na = sphere_pairs_.size(), nb = fresh.size();
-  while (true) {
-    while (a < na && (is_moved[sphere_pairs_[a].clump_a] || is_moved[sphere_pairs_[a].clump_b])) {
-      ++a;
-    }
-    if (a == na && b == nb) break;
-    if (b == nb || (a < na && sphere_keys_[a] < fresh_keys[b])) {
-      pairs.push_back(sphere_pairs_[a]);
-      keys.push_back(sphere_keys_[a++]);
-    } else {
-      pairs.push_back(fresh[b]);
-      keys.push_back(fresh_keys[b++]);
-    }
-  }
-  sphere_pairs_.swap(pairs);
-  sphere_keys_.swap(keys);
+  MergeKept(
+      sphere_pairs_, sphere_keys_,
+      [&](std::size_t k) {
+        return !is_moved[sphere_pairs_[k].clump_a] && !is_moved[sphere_pairs_[k].clump_b];
+      },
+      fresh, fresh_keys);
   MakeRanges(sphere_keys_, sphere_ranges_);
   ++num_builds_;
   ++num_partial_builds_;
@@ -299,9 +304,8 @@ void NeighborList::UpdateGeometryPairs(const particles::ParticleStore& store,
   // A geometry still at its reference position keeps the pairs of the clumps that kept theirs:
   // the same pairs a scan would find, since neither its box nor theirs has changed. Only the
   // geometries that moved, and the moved clumps against the others, are scanned.
-  const bool incremental = geometry_reference_.size() == geometries.size() &&
-                           geometry_pairs_.size() == geometry_keys_.size() &&
-                           (is_moved != nullptr || moved.empty());
+  const bool incremental =
+      geometry_reference_.size() == geometries.size() && (is_moved != nullptr || moved.empty());
   std::vector<char> redo(geometries.size(), 1);
   if (incremental) {
     for (std::size_t g = 0; g < geometries.size(); ++g) {
@@ -349,33 +353,17 @@ void NeighborList::UpdateGeometryPairs(const particles::ParticleStore& store,
   std::vector<ClassRange> unused;
   SortByKey(fresh, fresh_keys, unused);
   if (incremental) {
-    // Merge the kept pairs (in key order already) with the fresh ones.
-    std::vector<GeometryPair> pairs;
-    std::vector<PairKey> keys;
-    pairs.reserve(geometry_pairs_.size() + fresh.size());
-    keys.reserve(pairs.capacity());
-    auto kept = [&](std::size_t k) {
-      const GeometryPair& p = geometry_pairs_[k];
-      return !redo[p.geometry] && (is_moved == nullptr || !is_moved[p.clump]);
-    };
-    std::size_t a = 0, b = 0;
-    const std::size_t na = geometry_pairs_.size(), nb = fresh.size();
-    while (true) {
-      while (a < na && !kept(a)) ++a;
-      if (a == na && b == nb) break;
-      if (b == nb || (a < na && geometry_keys_[a] < fresh_keys[b])) {
-        pairs.push_back(geometry_pairs_[a]);
-        keys.push_back(geometry_keys_[a++]);
-      } else {
-        pairs.push_back(fresh[b]);
-        keys.push_back(fresh_keys[b++]);
-      }
-    }
-    fresh.swap(pairs);
-    fresh_keys.swap(keys);
+    MergeKept(
+        geometry_pairs_, geometry_keys_,
+        [&](std::size_t k) {
+          const GeometryPair& p = geometry_pairs_[k];
+          return !redo[p.geometry] && (is_moved == nullptr || !is_moved[p.clump]);
+        },
+        fresh, fresh_keys);
+  } else {
+    geometry_pairs_.swap(fresh);
+    geometry_keys_.swap(fresh_keys);
   }
-  geometry_pairs_.swap(fresh);
-  geometry_keys_.swap(fresh_keys);
   MakeRanges(geometry_keys_, geometry_ranges_);
   geometry_reference_.resize(geometries.size());
   for (std::size_t g = 0; g < geometries.size(); ++g)

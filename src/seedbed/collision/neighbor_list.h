@@ -84,9 +84,8 @@ class NeighborList {
   // spheres moves half a skin from its reference is then in the list, as after Build(); the
   // list may also hold pairs a full build would not (they touch no sooner than those), so the
   // forces are the same bits. Then the sphere-geometry pairs are rebuilt. Returns false, having
-  // changed nothing, when only Build() will do (sweep-and-prune, no Build() yet, a clump grown
-  // past the periodic ghosts' margin, or Bullet's pair cache grown by half since the last
-  // Build(): only a full build drops its stale pairs).
+  // changed nothing, when only Build() will do (sweep-and-prune, no Build() yet, or a clump
+  // grown past the periodic ghosts' margin).
   bool BuildPartial(const particles::ParticleStore& store,
                     std::span<const geometry::Geometry> geometries, Broadphase& broadphase,
                     const PairClassTable& classes, const std::vector<std::string>& material_names,
@@ -137,10 +136,9 @@ class NeighborList {
                            const std::vector<std::string>& material_names,
                            std::span<const int> moved, const char* is_moved);
 
-  std::size_t num_body_pairs_ = 0;         // clump pairs of the last full build
-  std::size_t cached_pairs_at_build_ = 0;  // Bullet's pair cache after the last full build
-  std::vector<Aabb> clump_boxes_;  // spheres at their reference centres, enlarged by skin / 2
-  std::vector<Aabb> proxy_boxes_;  // what the broadphase holds
+  std::size_t num_body_pairs_ = 0;  // clump pairs of the last full build
+  std::vector<Aabb> clump_boxes_;   // spheres at their reference centres, enlarged by skin / 2
+  std::vector<Aabb> proxy_boxes_;   // what the broadphase holds
   double ghost_margin_ = 0;
   std::vector<SpherePair> sphere_pairs_;
   std::vector<PairKey> sphere_keys_;

@@ -175,7 +175,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         if (k + kPrefetch < task.end) Prefetch(store, pairs[k + kPrefetch]);
         ContactState& s = blk.states[n];
         if (!SphereContact(store, pairs[k], period, dt, s, blk.arm_a[n], blk.arm_b[n])) {
-          // Results of a pair not touching last step are zero already.
+          // Results of a pair not touching last step are zero already, unless the list is new.
           const bool was_touching = sphere_history.Active(k);
           if (was_touching) sphere_history.Reset(k);
           if (was_touching || fresh) {

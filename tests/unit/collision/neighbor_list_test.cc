@@ -48,6 +48,46 @@ Broadphase::Options PeriodicBox(BroadphaseAlgorithm algorithm) {
   return bo;
 }
 
+// Every sphere pair (a, b, image of b) of different clumps closer than the skin, side a the
+// clump with the lower id, by brute force over all pairs and the nearest periodic image along y
+// (period L).
+std::set<std::tuple<int, int, int>> SpherePairsWithinSkin(const ParticleStore& store, double skin,
+                                                          double L) {
+  std::set<std::tuple<int, int, int>> pairs;
+  for (std::size_t p = 0; p < store.NumSpheres(); ++p) {
+    for (std::size_t q = 0; q < store.NumSpheres(); ++q) {
+      const int A = store.sphere_clump[p], B = store.sphere_clump[q];
+      if (store.id[A] >= store.id[B]) continue;
+      const Vec3 d0 = store.sphere_world[q].centre - store.sphere_world[p].centre;
+      const int image = -static_cast<int>(std::lround(d0.y() / L));
+      const Vec3 d = d0 + Vec3(0, image * L, 0);
+      const double reach = store.sphere_radius[p] + store.sphere_radius[q] + skin;
+      if (d.squaredNorm() < reach * reach)
+        pairs.insert({static_cast<int>(p), static_cast<int>(q), image});
+    }
+  }
+  return pairs;
+}
+
+// Every (sphere, geometry, image) within the skin of the three geometries of the seam tests,
+// the spheres at `centres`; only the probe (geometry 2) meets another image than its own.
+std::set<std::tuple<int, int, int>> GeometryPairsWithinSkin(
+    const ParticleStore& store, const std::vector<Vec3>& centres,
+    const std::vector<geometry::Geometry>& geoms, double skin, double L) {
+  std::set<std::tuple<int, int, int>> pairs;
+  for (std::size_t s = 0; s < store.NumSpheres(); ++s) {
+    for (int g = 0; g < 3; ++g) {
+      const Vec3 c = centres[s];
+      const int image = static_cast<int>(std::lround((geoms[g].position.y() - c.y()) / L));
+      const Vec3 shifted = c + Vec3(0, g == 2 ? image * L : 0, 0);
+      if (geoms[g].DistanceWorld(shifted).distance - store.sphere_radius[s] < skin) {
+        pairs.insert({static_cast<int>(s), g, g == 2 ? image : 0});
+      }
+    }
+  }
+  return pairs;
+}
+
 class NeighborListTest : public ::testing::TestWithParam<BroadphaseAlgorithm> {};
 
 TEST_P(NeighborListTest, MatchesBruteForceWithPeriodicImages) {
@@ -65,19 +105,7 @@ TEST_P(NeighborListTest, MatchesBruteForceWithPeriodicImages) {
   list.Build(store, {}, bp, classes, {"soil"});
 
   const double L = 0.1;
-  std::set<std::tuple<int, int, int>> expected;
-  for (std::size_t p = 0; p < store.NumSpheres(); ++p) {
-    for (std::size_t q = 0; q < store.NumSpheres(); ++q) {
-      const int A = store.sphere_clump[p], B = store.sphere_clump[q];
-      if (store.id[A] >= store.id[B]) continue;
-      const Vec3 d0 = store.sphere_world[q].centre - store.sphere_world[p].centre;
-      const int image = -static_cast<int>(std::lround(d0.y() / L));
-      const Vec3 d = d0 + Vec3(0, image * L, 0);
-      const double reach = store.sphere_radius[p] + store.sphere_radius[q] + skin;
-      if (d.squaredNorm() < reach * reach)
-        expected.insert({static_cast<int>(p), static_cast<int>(q), image});
-    }
-  }
+  const auto expected = SpherePairsWithinSkin(store, skin, L);
   std::set<std::tuple<int, int, int>> found;
   for (const auto& sp : list.sphere_pairs()) found.insert({sp.sphere_a, sp.sphere_b, sp.image});
   EXPECT_EQ(found.size(), list.sphere_pairs().size()) << "duplicate pairs";
@@ -124,17 +152,9 @@ TEST_P(NeighborListTest, GeometryPairsMatchBruteForceAcrossTheSeam) {
   PairClassTable classes{1, {0}};
   list.Build(store, geoms, bp, classes, {"soil"});
   const double L = 0.1;
-  std::set<std::tuple<int, int, int>> expected;
-  for (std::size_t s = 0; s < store.NumSpheres(); ++s) {
-    for (int g = 0; g < 3; ++g) {
-      const Vec3 c = store.sphere_world[s].centre;
-      const int image = static_cast<int>(std::lround((geoms[g].position.y() - c.y()) / L));
-      const Vec3 shifted = c + Vec3(0, g == 2 ? image * L : 0, 0);
-      if (geoms[g].DistanceWorld(shifted).distance - store.sphere_radius[s] < skin) {
-        expected.insert({static_cast<int>(s), g, g == 2 ? image : 0});
-      }
-    }
-  }
+  std::vector<Vec3> centres;
+  for (const auto& sw : store.sphere_world) centres.push_back(sw.centre);
+  const auto expected = GeometryPairsWithinSkin(store, centres, geoms, skin, L);
   std::set<std::tuple<int, int, int>> found;
   for (const auto& p : list.geometry_pairs()) found.insert({p.sphere, p.geometry, p.image});
   EXPECT_EQ(found, expected);
@@ -236,17 +256,7 @@ TEST(NeighborListPartial, GeometryPairsAreThoseOfAFullScan) {
   PairClassTable classes{1, {0}};
   list.Build(store, geoms, bp, classes, {"soil"});
   auto expect_full_scan = [&](const char* what) {
-    std::set<std::tuple<int, int, int>> expected;
-    for (std::size_t s = 0; s < store.NumSpheres(); ++s) {
-      for (int g = 0; g < 3; ++g) {
-        const Vec3 c = list.sphere_reference()[s];
-        const int image = static_cast<int>(std::lround((geoms[g].position.y() - c.y()) / L));
-        const Vec3 shifted = c + Vec3(0, g == 2 ? image * L : 0, 0);
-        if (geoms[g].DistanceWorld(shifted).distance - store.sphere_radius[s] < skin) {
-          expected.insert({static_cast<int>(s), g, g == 2 ? image : 0});
-        }
-      }
-    }
+    const auto expected = GeometryPairsWithinSkin(store, list.sphere_reference(), geoms, skin, L);
     std::set<std::tuple<int, int, int>> found;
     for (const auto& p : list.geometry_pairs()) found.insert({p.sphere, p.geometry, p.image});
     EXPECT_EQ(found.size(), list.geometry_pairs().size()) << what << ": duplicate pairs";
@@ -310,19 +320,7 @@ TEST(NeighborListPartial, PartialBuildsAddNoCachedPairsAndTheNextFullBuildFindsA
   }
   EXPECT_GT(partial, 50);
   list.Build(store, {}, bp, classes, {"soil"});
-  std::set<std::tuple<int, int, int>> expected;
-  for (std::size_t p = 0; p < store.NumSpheres(); ++p) {
-    for (std::size_t q = 0; q < store.NumSpheres(); ++q) {
-      const int A = store.sphere_clump[p], B = store.sphere_clump[q];
-      if (store.id[A] >= store.id[B]) continue;
-      const Vec3 d0 = store.sphere_world[q].centre - store.sphere_world[p].centre;
-      const int image = -static_cast<int>(std::lround(d0.y() / L));
-      const Vec3 d = d0 + Vec3(0, image * L, 0);
-      const double reach = store.sphere_radius[p] + store.sphere_radius[q] + skin;
-      if (d.squaredNorm() < reach * reach)
-        expected.insert({static_cast<int>(p), static_cast<int>(q), image});
-    }
-  }
+  const auto expected = SpherePairsWithinSkin(store, skin, L);
   std::set<std::tuple<int, int, int>> found;
   for (const auto& sp : list.sphere_pairs()) found.insert({sp.sphere_a, sp.sphere_b, sp.image});
   EXPECT_EQ(found.size(), list.sphere_pairs().size()) << "duplicate pairs";
