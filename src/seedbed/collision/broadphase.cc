@@ -41,8 +41,8 @@ bool DecodeGhost(const void* client) {
   return ((reinterpret_cast<std::intptr_t>(client) - 1) & 1) != 0;
 }
 
-// Removes every pair from a pair cache at once (removing proxies one by one makes Bullet scan
-// all pairs for each of them).
+// Removes every pair from sweep-and-prune's pair cache at once (removing proxies one by one
+// makes Bullet scan all pairs for each of them).
 struct RemoveAll : btOverlapCallback {
   bool processOverlap(btBroadphasePair&) override { return true; }
 };
@@ -90,6 +90,10 @@ struct Broadphase::Impl {
   Options options;
   btDefaultCollisionConfiguration configuration{SmallPools()};
   btCollisionDispatcher dispatcher{&configuration};
+  // The dynamic tree keeps no pairs: its pair cache is Bullet's null cache, and the pairs are
+  // visited straight from the tree (FindPairs) or found by box queries (FindPairsOf).
+  btNullPairCache null_pairs;
+  btDbvtBroadphase* tree = nullptr;  // the broadphase, when it is the dynamic tree
   std::unique_ptr<btBroadphaseInterface> broadphase;
   std::unique_ptr<btCollisionWorld> world;  // for BulletPenetration only; holds no objects
   int capacity = 0;
@@ -118,13 +122,13 @@ struct Broadphase::Impl {
     for (std::size_t i = 0; i < clumps.size(); ++i) ghosted[i] = clumps[i].ghost != nullptr;
     Clear();
     world.reset();
+    tree = nullptr;
     if (options.algorithm == BroadphaseAlgorithm::kDynamicTree) {
-      auto tree = std::make_unique<btDbvtBroadphase>();
-      // A moved or new proxy is collided with the others at the next calculateOverlappingPairs
-      // (the full build, which alone reads the pair cache), not at every move: partial builds
-      // query the tree directly and have no use for the pairs a move would add.
-      tree->m_deferedcollide = true;
-      broadphase = std::move(tree);
+      auto dbvt = std::make_unique<btDbvtBroadphase>(&null_pairs);
+      // No pair search when a proxy is created or moved: there is no pair cache to keep.
+      dbvt->m_deferedcollide = true;
+      tree = dbvt.get();
+      broadphase = std::move(dbvt);
       capacity = std::numeric_limits<int>::max();
     } else {
       capacity = std::max(1024, 2 * needed);
@@ -151,11 +155,10 @@ struct Broadphase::Impl {
   }
 
   void Place(btBroadphaseProxy* proxy, const Aabb& box) {
-    if (options.algorithm == BroadphaseAlgorithm::kDynamicTree) {
+    if (tree) {
       // The forced update keeps the tree leaf exactly equal to the box (the plain setAabb keeps
       // an enlarged leaf when the new box fits inside the old one).
-      static_cast<btDbvtBroadphase*>(broadphase.get())
-          ->setAabbForceUpdate(proxy, ToBt(box.lo), ToBt(box.hi), &dispatcher);
+      tree->setAabbForceUpdate(proxy, ToBt(box.lo), ToBt(box.hi), &dispatcher);
     } else {
       broadphase->setAabb(proxy, ToBt(box.lo), ToBt(box.hi), &dispatcher);
     }
@@ -173,6 +176,22 @@ struct Broadphase::Impl {
       const double length = options.periodic.Length();
       box.lo[axis] -= length, box.hi[axis] -= length;
     }
+  }
+
+  // Hands the pair of two proxies to `visit` unless it is no pair of clumps: a clump with its own
+  // ghost, ghost with ghost (the collision groups), or boxes that do not overlap exactly
+  // (sweep-and-prune's pair cache drops pairs that stopped overlapping only gradually).
+  bool Report(const btBroadphaseProxy* proxy_a, const btBroadphaseProxy* proxy_b,
+              const std::function<void(const BodyPair&)>& visit) const {
+    if (DecodeGhost(proxy_a->m_clientObject) && DecodeGhost(proxy_b->m_clientObject)) return false;
+    BodyPair p;
+    Aabb box_a, box_b;
+    Describe(proxy_a, p.a, p.image_a, box_a);
+    Describe(proxy_b, p.b, p.image_b, box_b);
+    if (p.a == p.b || !box_a.Overlaps(box_b)) return false;
+    if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
+    visit(p);
+    return true;
   }
 
   void Update(int i, const Aabb& target, double ghost_margin) {
@@ -263,27 +282,35 @@ std::size_t Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const i
     throw InternalError("Broadphase::FindPairs: clump count differs from SyncBodies");
   }
   for (int i : changed) m.Update(i, boxes[i], ghost_margin);
-  m.broadphase->calculateOverlappingPairs(&m.dispatcher);
-
   std::size_t found = 0;
+  if (m.tree) {
+    // Every pair of overlapping leaves, from Bullet's tree traversal (each pair once), within
+    // each of the tree's two sets and between them. The tree is tidied a little first, as its
+    // own pair update would do.
+    struct Visitor : btDbvt::ICollide {
+      const Impl* m = nullptr;
+      const std::function<void(const BodyPair&)>* visit = nullptr;
+      std::size_t found = 0;
+      void Process(const btDbvtNode* a, const btDbvtNode* b) override {
+        found += m->Report(static_cast<const btBroadphaseProxy*>(a->data),
+                           static_cast<const btBroadphaseProxy*>(b->data), *visit);
+      }
+    } visitor;
+    visitor.m = &m;
+    visitor.visit = &visit;
+    btDbvt* sets = m.tree->m_sets;
+    sets[0].optimizeIncremental(1);
+    sets[0].collideTTpersistentStack(sets[0].m_root, sets[0].m_root, visitor);
+    sets[1].collideTTpersistentStack(sets[1].m_root, sets[1].m_root, visitor);
+    sets[0].collideTTpersistentStack(sets[0].m_root, sets[1].m_root, visitor);
+    return visitor.found;
+  }
+  m.broadphase->calculateOverlappingPairs(&m.dispatcher);
   btBroadphasePairArray& pairs = m.broadphase->getOverlappingPairCache()->getOverlappingPairArray();
   for (int k = 0; k < pairs.size(); ++k) {
-    BodyPair p;
-    Aabb box_a, box_b;
-    m.Describe(pairs[k].m_pProxy0, p.a, p.image_a, box_a);
-    m.Describe(pairs[k].m_pProxy1, p.b, p.image_b, box_b);
-    // The dynamic tree removes pairs that stopped overlapping only gradually: check exactly.
-    if (p.a == p.b || !box_a.Overlaps(box_b)) continue;
-    if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
-    visit(p);
-    ++found;
+    found += m.Report(pairs[k].m_pProxy0, pairs[k].m_pProxy1, visit);
   }
   return found;
-}
-
-std::size_t Broadphase::NumCachedPairs() const {
-  return static_cast<std::size_t>(
-      impl_->broadphase->getOverlappingPairCache()->getNumOverlappingPairs());
 }
 
 bool Broadphase::SupportsQueries() const {
@@ -299,8 +326,6 @@ std::size_t Broadphase::FindPairsOf(std::span<const Aabb> boxes, std::span<const
   if (boxes.size() != m.clumps.size() || is_moved.size() != m.clumps.size()) {
     throw InternalError("Broadphase::FindPairsOf: clump count differs from SyncBodies");
   }
-  // The moved proxies are collided into Bullet's pair cache at the next FindPairs (deferred
-  // collide); here the tree is only queried.
   for (int i : changed) m.Update(i, boxes[i], ghost_margin);
   // The queries only read the tree (Bullet's box query keeps its stack locally), so the threads
   // share them, each a contiguous block of the moved clumps; the pairs are visited in that

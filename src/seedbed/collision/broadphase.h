@@ -1,7 +1,9 @@
 // The broadphase: Bullet finds the pairs of clumps whose proxy boxes overlap.
 //
 // Every clump is a proxy in Bullet's broadphase (dynamic AABB tree or 32-bit sweep-and-prune,
-// chosen in the options), which keeps the overlapping pairs of their boxes. Only the boxes are
+// chosen in the options). The tree keeps no pairs (its pair cache is Bullet's null cache): they
+// are visited from a traversal of the tree, and box queries of it give the pairs of a few
+// clumps; sweep-and-prune keeps its overlapping pairs in its own cache. Only the boxes are
 // used, so no btCollisionObject or shape stands behind a proxy (they would cost 780 bytes per
 // sphere); BulletPenetration makes collision objects with the clump's compound shape of spheres
 // for its one test. Bullet's narrowphase, manifolds and impulse solver never run in a step.
@@ -73,10 +75,10 @@ class Broadphase {
   void RemoveClumps(std::span<const int> map);
 
   // Moves the clumps listed in `changed` to their boxes (unwrapped coordinates, `boxes` indexed
-  // by clump; wrapping happens here) and hands every overlapping pair to `visit`, in Bullet's
-  // order (the neighbour list sorts what it keeps), without collecting them: the candidate
-  // pairs of a settled bed would take as much memory again as the sphere pairs made of them.
-  // `ghost_margin` must not change unless every clump is listed. Returns the number of pairs.
+  // by clump; wrapping happens here) and hands every overlapping pair to `visit`, in the order of
+  // Bullet's traversal (the neighbour list sorts what it keeps), without collecting them: the
+  // candidate pairs of a settled bed would take as much memory again as the sphere pairs made of
+  // them. `ghost_margin` must not change unless every clump is listed. Returns the number of pairs.
   std::size_t FindPairs(std::span<const Aabb> boxes, std::span<const int> changed,
                         double ghost_margin, const std::function<void(const BodyPair&)>& visit);
 
@@ -90,10 +92,6 @@ class Broadphase {
                           double ghost_margin, const std::function<void(const BodyPair&)>& visit);
   // Whether FindPairsOf is available (sweep-and-prune has no fast box query).
   bool SupportsQueries() const;
-  // Pairs in Bullet's overlapping-pair cache. With the tree, moved and new proxies are collided
-  // at the next FindPairs only (deferred collide), so FindPairsOf adds none.
-  std::size_t NumCachedPairs() const;
-
   // Number of ghost proxies after the last FindPairs.
   int NumGhosts() const;
   const Options& options() const;

@@ -285,11 +285,11 @@ TEST(NeighborListPartial, GeometryPairsAreThoseOfAFullScan) {
   }
 }
 
-// Bullet collides a moved proxy at the next full build, not when it moves (deferred collide):
-// partial builds, which query the tree, add nothing to its pair cache, and a full build after
-// many of them still finds every pair within the skin (brute force over all sphere pairs and
-// periodic images).
-TEST(NeighborListPartial, PartialBuildsAddNoCachedPairsAndTheNextFullBuildFindsAll) {
+// The tree keeps no pairs, so nothing grows while partial builds follow each other: sixty in a
+// row all stay partial, each lists every pair within the skin (brute force over all sphere
+// pairs and periodic images), and so does the full build after them, which traverses the tree
+// the partial builds moved proxies in.
+TEST(NeighborListPartial, PartialBuildsGoOnAndTheNextFullBuildFindsAll) {
   ParticleStore store = RandomClumps(600, kLo, kHi, 13);
   store.UpdateSphereWorld();
   Broadphase bp(PeriodicBox(BroadphaseAlgorithm::kDynamicTree));
@@ -298,9 +298,13 @@ TEST(NeighborListPartial, PartialBuildsAddNoCachedPairsAndTheNextFullBuildFindsA
   NeighborList list({skin, 0.001});
   PairClassTable classes{1, {0}};
   list.Build(store, {}, bp, classes, {"soil"});
-  std::size_t after_build = bp.NumCachedPairs();
+  const auto list_pairs = [&list] {
+    std::set<std::tuple<int, int, int>> found;
+    for (const auto& sp : list.sphere_pairs()) found.insert({sp.sphere_a, sp.sphere_b, sp.image});
+    EXPECT_EQ(found.size(), list.sphere_pairs().size()) << "duplicate pairs";
+    return found;
+  };
   Rng rng(21);
-  int partial = 0;
   for (int round = 0; round < 60; ++round) {
     // A tenth of the clumps wander off by a few millimetres each round (some across the seam).
     std::vector<int> moved;
@@ -310,21 +314,16 @@ TEST(NeighborListPartial, PartialBuildsAddNoCachedPairsAndTheNextFullBuildFindsA
       moved.push_back(static_cast<int>(i));
     }
     store.UpdateSphereWorld();
-    if (list.BuildPartial(store, {}, bp, classes, {"soil"}, moved)) {
-      ++partial;
-      EXPECT_LE(bp.NumCachedPairs(), after_build) << "round " << round;
-    } else {
-      list.Build(store, {}, bp, classes, {"soil"});
-      after_build = bp.NumCachedPairs();
+    ASSERT_TRUE(list.BuildPartial(store, {}, bp, classes, {"soil"}, moved)) << "round " << round;
+    const auto found = list_pairs();
+    // A partial build keeps pairs a full one would drop (they touch no later than the others).
+    const auto expected = SpherePairsWithinSkin(store, skin, L);
+    for (const auto& pair : expected) {
+      ASSERT_TRUE(found.count(pair)) << "round " << round << ": a pair within the skin is missing";
     }
   }
-  EXPECT_GT(partial, 50);
   list.Build(store, {}, bp, classes, {"soil"});
-  const auto expected = SpherePairsWithinSkin(store, skin, L);
-  std::set<std::tuple<int, int, int>> found;
-  for (const auto& sp : list.sphere_pairs()) found.insert({sp.sphere_a, sp.sphere_b, sp.image});
-  EXPECT_EQ(found.size(), list.sphere_pairs().size()) << "duplicate pairs";
-  EXPECT_EQ(found, expected);
+  EXPECT_EQ(list_pairs(), SpherePairsWithinSkin(store, skin, L));
 }
 
 // The threads share the tree queries of a partial build: with more moved clumps than one
