@@ -148,7 +148,7 @@ void BM_ForcePass(benchmark::State& state, const std::string& scene, const std::
   for (auto _ : state) {
     stats = pass.Run(w.store(), w.geometries(), w.neighbor_list(), w.dt(), sphere_history,
                      geometry_history, sphere_forces, geometry_forces);
-    benchmark::DoNotOptimize(sphere_forces.force.data());
+    benchmark::DoNotOptimize(sphere_forces.slot.data());
   }
   const std::size_t spheres = w.store().NumSpheres();
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(spheres));

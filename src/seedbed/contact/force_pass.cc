@@ -2,18 +2,15 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 
 namespace seedbed::contact {
 
-void PairForces::Resize(std::size_t n, bool with_power) {
-  force.resize(n);
-  torque_a.resize(n);
-  torque_b.resize(n);
-  rolling_a.resize(n);
-  rolling_b.resize(with_power ? 0 : n);  // geometry pairs (with power) need no rolling_b
-  power.resize(with_power ? n : 0);
+void PairForces::Resize(std::size_t n) {
+  slot.resize(n);
+  results.Reserve(n);
 }
 
 namespace {
@@ -140,11 +137,13 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
   const std::int64_t sphere_generation = list.num_builds();
   const std::int64_t geometry_generation = list.num_geometry_builds();
   const bool fresh =
-      sphere_generation != sphere_forces.generation || pairs.size() != sphere_forces.force.size();
-  const bool gfresh = geometry_generation != geometry_forces.generation ||
-                      gpairs.size() != geometry_forces.force.size();
-  if (fresh) sphere_forces.Resize(pairs.size(), false);
-  if (gfresh) geometry_forces.Resize(gpairs.size(), true);
+      sphere_generation != sphere_forces.generation || pairs.size() != sphere_forces.size();
+  const bool gfresh =
+      geometry_generation != geometry_forces.generation || gpairs.size() != geometry_forces.size();
+  if (fresh) sphere_forces.Resize(pairs.size());
+  if (gfresh) geometry_forces.Resize(gpairs.size());
+  // Each block takes the places of its touching pairs' results from these counters.
+  std::atomic<std::uint32_t> next_slot{0}, next_gslot{0};
   sphere_forces.generation = sphere_generation;
   geometry_forces.generation = geometry_generation;
   const Vec3 period = list.Period();
@@ -175,16 +174,10 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         if (k + kPrefetch < task.end) Prefetch(store, pairs[k + kPrefetch]);
         ContactState& s = blk.states[n];
         if (!SphereContact(store, pairs[k], period, dt, s, blk.arm_a[n], blk.arm_b[n])) {
-          // Results of a pair not touching last step are zero already, unless the list is new.
+          // A pair not touching last step has no result already, unless the list is new.
           const bool was_touching = sphere_history.Active(k);
           if (was_touching) sphere_history.Reset(k);
-          if (was_touching || fresh) {
-            sphere_forces.force[k].setZero();
-            sphere_forces.torque_a[k].setZero();
-            sphere_forces.torque_b[k].setZero();
-            sphere_forces.rolling_a[k] = 0;
-            sphere_forces.rolling_b[k] = 0;
-          }
+          if (was_touching || fresh) sphere_forces.slot[k] = PairForces::kNone;
           continue;
         }
         s.history = sphere_history.Slots(k);
@@ -199,14 +192,18 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
       models_[task.range->pair_class]->Evaluate({blk.states.data(), static_cast<std::size_t>(n)},
                                                 {blk.results.data(), static_cast<std::size_t>(n)});
       model_s += seconds(t1, Clock::now());
+      const std::uint32_t base = next_slot.fetch_add(n, std::memory_order_relaxed);
       for (int j = 0; j < n; ++j) {
         const int k = blk.index[j];
         const Vec3& f = blk.results[j].force;
-        sphere_forces.force[k] = f;
-        sphere_forces.torque_a[k] = blk.results[j].torque_a - blk.arm_a[j].cross(f);
-        sphere_forces.torque_b[k] = blk.results[j].torque_b + blk.arm_b[j].cross(f);
-        sphere_forces.rolling_a[k] = blk.results[j].rolling_a;
-        sphere_forces.rolling_b[k] = blk.results[j].rolling_b;
+        PairResult& out = sphere_forces.results[base + j];
+        out.force = f;
+        out.torque_a = blk.results[j].torque_a - blk.arm_a[j].cross(f);
+        out.torque_b = blk.results[j].torque_b + blk.arm_b[j].cross(f);
+        out.rolling_a = blk.results[j].rolling_a;
+        out.rolling_b = blk.results[j].rolling_b;
+        out.power = 0;
+        sphere_forces.slot[k] = base + j;
       }
       n_contacts += n;
     }
@@ -223,13 +220,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
                              blk.arm_b[n])) {
           const bool was_touching = geometry_history.Active(k);
           if (was_touching) geometry_history.Reset(k);
-          if (was_touching || gfresh) {
-            geometry_forces.force[k].setZero();
-            geometry_forces.torque_a[k].setZero();
-            geometry_forces.torque_b[k].setZero();
-            geometry_forces.rolling_a[k] = 0;
-            geometry_forces.power[k] = 0;
-          }
+          if (was_touching || gfresh) geometry_forces.slot[k] = PairForces::kNone;
           continue;
         }
         s.history = geometry_history.Slots(k);
@@ -244,16 +235,20 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
       models_[task.range->pair_class]->Evaluate({blk.states.data(), static_cast<std::size_t>(n)},
                                                 {blk.results.data(), static_cast<std::size_t>(n)});
       model_s += seconds(t1, Clock::now());
+      const std::uint32_t base = next_gslot.fetch_add(n, std::memory_order_relaxed);
       for (int j = 0; j < n; ++j) {
         const int k = blk.index[j];
         const Vec3& f = blk.results[j].force;
         const geometry::Geometry& g = geometries[gpairs[k].geometry];
-        geometry_forces.force[k] = f;
-        geometry_forces.torque_a[k] = blk.results[j].torque_a - blk.arm_a[j].cross(f);
-        geometry_forces.torque_b[k] = blk.results[j].torque_b + blk.arm_b[j].cross(f);
-        geometry_forces.rolling_a[k] = blk.results[j].rolling_a;
+        PairResult& out = geometry_forces.results[base + j];
+        out.force = f;
+        out.torque_a = blk.results[j].torque_a - blk.arm_a[j].cross(f);
+        out.torque_b = blk.results[j].torque_b + blk.arm_b[j].cross(f);
+        out.rolling_a = blk.results[j].rolling_a;
+        out.rolling_b = 0;
         // The particle receives -f at the contact point, which moves with the geometry surface.
-        geometry_forces.power[k] = -f.dot(g.SurfaceVelocity(g.position + blk.arm_b[j]));
+        out.power = -f.dot(g.SurfaceVelocity(g.position + blk.arm_b[j]));
+        geometry_forces.slot[k] = base + j;
       }
       n_gcontacts += n;
     }

@@ -2,13 +2,14 @@
 // sphere-geometry overlap, and for the touching ones the contact model's force.
 //
 // Work is split into fixed blocks of pairs; each block gathers its touching contacts into a
-// ContactState buffer, calls the class's model once, and writes the per-pair results (force on
-// b, torque on a about its centre of mass, torque on b, the rolling resistance on a and b) into
-// arrays indexed by pair. Nothing is summed here: the per-clump sums happen afterwards in pair
-// order, so results are the same bits for any number of threads.
+// ContactState buffer, calls the class's model once, and writes the results of its touching
+// pairs (force on b, torque on a about its centre of mass, torque on b, the rolling resistance
+// on a and b) to places it takes from a shared counter, recording each pair's place. Nothing is
+// summed here: the per-clump sums happen afterwards in pair order, so results are the same bits
+// for any number of threads.
 //
-// A pair that is not touching has its history reset and its results zeroed (once, when it
-// separates; after a neighbour-list rebuild all results start at zero).
+// A pair that is not touching has its history reset and no result (marked once, when it
+// separates; after a neighbour-list rebuild every pair is marked).
 #pragma once
 
 #include <span>
@@ -17,22 +18,39 @@
 #include "seedbed/collision/neighbor_list.h"
 #include "seedbed/contact/history_store.h"
 #include "seedbed/contact/model.h"
+#include "seedbed/core/lazy_array.h"
 #include "seedbed/geometry/geometry.h"
 #include "seedbed/particles/particle_store.h"
 
 namespace seedbed::contact {
 
-// Results per pair.
+// The result of one touching pair.
+struct PairResult {
+  Vec3 force;        // on side b (sphere pair) or on the geometry [N]
+  Vec3 torque_a;     // on the clump of side a / the sphere's clump, about its COM [N m]
+  Vec3 torque_b;     // on the clump of side b / on the geometry about its position
+  double rolling_a;  // rolling resistance on side a / the sphere's clump [N m]
+  double rolling_b;  // on side b (sphere pairs only; geometry is not turned by it)
+  double power;      // geometry pairs: power the geometry delivers to the particle [W]
+};
+
+// Results of the pairs of one list, kept for the touching pairs only (a third of the pairs of a
+// settled bed): slot[k] is the place of pair k's result, or kNone when it is not touching. The
+// places are handed out by the pass as it goes (which depends on the threads), the values never
+// depend on them, and readers go by pair index, so sums in pair order are the same bits.
 struct PairForces {
-  std::vector<Vec3> force;     // on side b (sphere pair) or on the geometry [N]
-  std::vector<Vec3> torque_a;  // on the clump of side a / the sphere's clump, about its COM [N m]
-  std::vector<Vec3> torque_b;  // on the clump of side b / on the geometry about its position
-  std::vector<double> rolling_a;  // rolling resistance on side a / the sphere's clump [N m]
-  std::vector<double> rolling_b;  // on side b (sphere pairs only; geometry is not turned by it)
-  std::vector<double> power;      // geometry pairs: power the geometry delivers to the particle [W]
-  std::int64_t generation = -1;   // the neighbour-list build these results belong to
-  // n entries, their values undefined until the next ForcePass::Run writes them all.
-  void Resize(std::size_t n, bool with_power);
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  std::vector<std::uint32_t> slot;
+  // Room for every pair; the pass fills it from the front, so only the touching pairs' share of
+  // it is ever resident.
+  LazyArray<PairResult> results;
+  std::size_t size() const { return slot.size(); }
+  const PairResult* Of(std::size_t k) const {
+    return slot[k] == kNone ? nullptr : &results[slot[k]];
+  }
+  std::int64_t generation = -1;  // the neighbour-list build these results belong to
+  // n pairs, their slots undefined until the next ForcePass::Run writes them all.
+  void Resize(std::size_t n);
 };
 
 struct ForcePassStats {

@@ -37,16 +37,19 @@ void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
     Vec3 t = own_a ? store.torque[a] : Vec3::Zero();
     double r = own_a ? store.rolling[a] : 0;
     for (; k < n && pairs[k].clump_a == a; ++k) {
+      // A pair without a result (not touching) adds nothing.
+      const contact::PairResult* res = sphere_forces.Of(k);
+      if (!res) continue;
       if (own_a) {
-        f -= sphere_forces.force[k];
-        t += sphere_forces.torque_a[k];
-        r += sphere_forces.rolling_a[k];
+        f -= res->force;
+        t += res->torque_a;
+        r += res->rolling_a;
       }
       const std::int32_t b = pairs[k].clump_b;
       if (mine(b)) {
-        store.force[b] += sphere_forces.force[k];
-        store.torque[b] += sphere_forces.torque_b[k];
-        store.rolling[b] += sphere_forces.rolling_b[k];
+        store.force[b] += res->force;
+        store.torque[b] += res->torque_b;
+        store.rolling[b] += res->rolling_b;
       }
     }
     if (own_a) {
@@ -58,9 +61,11 @@ void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
   for (std::size_t g = 0; g < gpairs.size(); ++g) {
     const std::int32_t c = gpairs[g].clump;
     if (!mine(c)) continue;
-    store.force[c] -= geometry_forces.force[g];
-    store.torque[c] += geometry_forces.torque_a[g];
-    store.rolling[c] += geometry_forces.rolling_a[g];
+    const contact::PairResult* res = geometry_forces.Of(g);
+    if (!res) continue;
+    store.force[c] -= res->force;
+    store.torque[c] += res->torque_a;
+    store.rolling[c] += res->rolling_a;
   }
 }
 

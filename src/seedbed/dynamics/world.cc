@@ -240,13 +240,13 @@ void World::Step() {
   const auto& gpairs = list_.geometry_pairs();
   double power = 0;
   for (std::size_t k = 0; k < gpairs.size(); ++k) {
+    const contact::PairResult* res = geometry_forces_.Of(k);
+    if (!res) continue;
     geometry::Wrench& w = geometries_[gpairs[k].geometry].wrench;
-    if (geometry_history_.Active(k) || geometry_forces_.force[k].squaredNorm() > 0) {
-      w.force += geometry_forces_.force[k];
-      w.torque += geometry_forces_.torque_b[k];
-      ++w.contacts;
-      power += geometry_forces_.power[k];
-    }
+    w.force += res->force;
+    w.torque += res->torque_b;
+    ++w.contacts;
+    power += res->power;
   }
   ledger_.geometry_work += power * options_.dt;
   times_.accumulate += Since(t0);
@@ -278,9 +278,10 @@ std::vector<char> World::SupportedClumps() const {
   // Contacts of the last step with geometry: resting geometry supports, moving geometry carries.
   std::vector<char> seed(n, 0), carried(n, 0);
   const auto& gpairs = list_.geometry_pairs();
-  if (geometry_forces_.force.size() == gpairs.size()) {
+  if (geometry_forces_.size() == gpairs.size()) {
     for (std::size_t k = 0; k < gpairs.size(); ++k) {
-      if (geometry_forces_.force[k].squaredNorm() == 0) continue;
+      const contact::PairResult* res = geometry_forces_.Of(k);
+      if (!res || res->force.squaredNorm() == 0) continue;
       const geometry::Geometry& g = geometries_[gpairs[k].geometry];
       const bool rests = g.velocity.squaredNorm() == 0 && g.motion.spin.squaredNorm() == 0;
       (rests ? seed : carried)[gpairs[k].clump] = 1;
@@ -294,10 +295,11 @@ std::vector<char> World::SupportedClumps() const {
     return i;
   };
   const auto& pairs = list_.sphere_pairs();
-  if (sphere_forces_.force.size() == pairs.size()) {
+  if (sphere_forces_.size() == pairs.size()) {
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const int a = pairs[k].clump_a, b = pairs[k].clump_b;
-      if (sphere_forces_.force[k].squaredNorm() == 0 || carried[a] || carried[b]) continue;
+      const contact::PairResult* res = sphere_forces_.Of(k);
+      if (!res || res->force.squaredNorm() == 0 || carried[a] || carried[b]) continue;
       const int ra = find(a), rb = find(b);
       if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
     }
