@@ -445,14 +445,14 @@ void DemPlant::LayTile() {
   auto transform = [&](const collision::PairKey& key, const double* values,
                        std::vector<collision::PairKey>& keys, std::vector<double>& out,
                        std::uint64_t b) {
-    const std::uint64_t a = new_id_of(key.a >> 8);
+    const std::uint64_t a = new_id_of(key.a() >> 8);
     if (a == std::uint64_t{0} - 1) return;
-    keys.push_back({key.pair_class, collision::SphereKey(a, key.a & 0xff), b});
+    keys.push_back({key.pair_class(), collision::SphereKey(a, key.a() & 0xff), b});
     const std::size_t first = out.size();
     out.insert(out.end(), values, values + stride);
-    if (mirrored && key.pair_class < setup.models.size()) {
+    if (mirrored && key.pair_class() < setup.models.size()) {
       int at = 0;
-      for (const auto& slot : setup.models[key.pair_class]->HistorySlots()) {
+      for (const auto& slot : setup.models[key.pair_class()]->HistorySlots()) {
         if (slot.size == 3) out[first + at] = -out[first + at];
         at += slot.size;
       }
@@ -460,17 +460,17 @@ void DemPlant::LayTile() {
   };
   for (std::size_t i = 0; i < tile_.sphere_keys.size(); ++i) {
     const auto& key = tile_.sphere_keys[i];
-    const std::uint64_t b = new_id_of(key.b >> 8);
+    const std::uint64_t b = new_id_of(key.b() >> 8);
     if (b == std::uint64_t{0} - 1) continue;
     transform(key, tile_.sphere_values.data() + i * stride, pending_sphere_keys_,
-              pending_sphere_values_, collision::SphereKey(b, key.b & 0xff));
+              pending_sphere_values_, collision::SphereKey(b, key.b() & 0xff));
   }
   // Geometry contacts: the floor, the face that becomes the front face (the end wall, or the
   // start wall of a mirrored tile) and, for the first tile, the start wall as the rear wall.
   const std::string front_face = mirrored ? "bin/start" : "bin/end";
   for (std::size_t i = 0; i < tile_.geometry_keys.size(); ++i) {
     const auto& key = tile_.geometry_keys[i];
-    const auto g = static_cast<std::size_t>((key.b & ~collision::kGeometryKeyBit) >> 8);
+    const auto g = static_cast<std::size_t>((key.b() & ~collision::kGeometryKeyBit) >> 8);
     if (g >= tile_.geometry_names.size()) continue;
     const std::string& name = tile_.geometry_names[g];
     int to = -1;

@@ -245,6 +245,10 @@ void Broadphase::SyncBodies(const particles::ParticleStore& store) {
     throw InternalError("Broadphase::SyncBodies: clumps were removed without RemoveClumps");
   }
   if (2 * n + 64 > m.capacity) m.Create(2 * n + 64);
+  // Grown by a quarter at a time, not doubled: a record is 72 bytes per clump.
+  if (static_cast<std::size_t>(n) > m.clumps.capacity()) {
+    m.clumps.reserve(std::max<std::size_t>(n, m.clumps.capacity() + m.clumps.capacity() / 4));
+  }
   for (int i = static_cast<int>(m.clumps.size()); i < n; ++i) {
     // Placed at the clump's bounding sphere until the first FindPairs gives its box.
     const Vec3 r = Vec3::Constant(store.bounding_radius[i]);

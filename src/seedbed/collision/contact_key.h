@@ -20,11 +20,31 @@ constexpr std::uint64_t GeometryKey(std::uint32_t geometry_index) {
   return kGeometryKeyBit | (std::uint64_t{geometry_index} << 8);
 }
 
-struct PairKey {
-  std::uint32_t pair_class;  // interaction class (material pair)
-  std::uint64_t a;           // SphereKey of the sphere on side a (the lower clump id)
-  std::uint64_t b;           // SphereKey of side b, or GeometryKey
+// 16 bytes: the class and side a share one word (the class in its top 16 bits, side a's key in
+// the lower 48, so clump ids below 2^40), and keys compare as (pair_class, a, b).
+class PairKey {
+ public:
+  static constexpr int kClassShift = 48;
+  static constexpr std::uint64_t kSideMask = (std::uint64_t{1} << kClassShift) - 1;
+
+  constexpr PairKey() = default;
+  constexpr PairKey(std::uint32_t pair_class, std::uint64_t a, std::uint64_t b)
+      : class_and_a_((std::uint64_t{pair_class} << kClassShift) | (a & kSideMask)), b_(b) {}
+
+  // Interaction class (material pair).
+  constexpr std::uint32_t pair_class() const {
+    return static_cast<std::uint32_t>(class_and_a_ >> kClassShift);
+  }
+  // SphereKey of the sphere on side a (the lower clump id).
+  constexpr std::uint64_t a() const { return class_and_a_ & kSideMask; }
+  // SphereKey of side b, or GeometryKey.
+  constexpr std::uint64_t b() const { return b_; }
   auto operator<=>(const PairKey&) const = default;
+
+ private:
+  std::uint64_t class_and_a_ = 0;
+  std::uint64_t b_ = 0;
 };
+static_assert(sizeof(PairKey) == 16);
 
 }  // namespace seedbed::collision

@@ -39,7 +39,7 @@ Aabb GeometryBox(const geometry::Geometry& g) {
 void MakeRanges(const std::vector<PairKey>& keys, std::vector<ClassRange>& ranges) {
   ranges.clear();
   for (std::size_t i = 0; i < keys.size(); ++i) {
-    const auto cls = keys[i].pair_class;
+    const auto cls = keys[i].pair_class();
     if (ranges.empty() || ranges.back().pair_class != cls) {
       ranges.push_back({cls, static_cast<std::int32_t>(i), static_cast<std::int32_t>(i)});
     }
@@ -87,12 +87,15 @@ void SortByKey(std::vector<Pair>& pairs, std::vector<PairKey>& keys,
 template <class Pair, class Keep>
 void MergeKept(std::vector<Pair>& pairs, std::vector<PairKey>& keys, const Keep& keep,
                const std::vector<Pair>& fresh, const std::vector<PairKey>& fresh_keys) {
+  const std::size_t na = pairs.size(), nb = fresh.size();
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < na; ++k) kept += keep(k) ? 1 : 0;
+  // Room for the merged list only, not also for the pairs it drops.
   std::vector<Pair> merged;
   std::vector<PairKey> merged_keys;
-  merged.reserve(pairs.size() + fresh.size());
-  merged_keys.reserve(merged.capacity());
+  merged.reserve(kept + nb);
+  merged_keys.reserve(kept + nb);
   std::size_t a = 0, b = 0;
-  const std::size_t na = pairs.size(), nb = fresh.size();
   while (true) {
     while (a < na && !keep(a)) ++a;
     if (a == na && b == nb) break;

@@ -32,9 +32,9 @@ void WriteHistory(Group& group, const contact::HistoryStore& store) {
   std::vector<std::int64_t> keys;
   keys.reserve(3 * entries.keys.size());
   for (const auto& k : entries.keys) {
-    keys.push_back(k.pair_class);
-    keys.push_back(std::bit_cast<std::int64_t>(k.a));
-    keys.push_back(std::bit_cast<std::int64_t>(k.b));
+    keys.push_back(k.pair_class());
+    keys.push_back(std::bit_cast<std::int64_t>(k.a()));
+    keys.push_back(std::bit_cast<std::int64_t>(k.b()));
   }
   group.SetAttribute("stride", static_cast<std::int64_t>(store.stride()));
   group.WriteMatrix("keys", keys, entries.keys.size(), 3);

@@ -25,7 +25,8 @@ void Fill(HistoryStore& h, const std::vector<PairKey>& keys, int every) {
   for (std::size_t i = 0; i < keys.size(); ++i) {
     if (i % every != 0) continue;
     h.SetActive(i);
-    for (int s = 0; s < h.stride(); ++s) h.Slots(i)[s] = static_cast<double>(keys[i].a) + 0.25 * s;
+    for (int s = 0; s < h.stride(); ++s)
+      h.Slots(i)[s] = static_cast<double>(keys[i].a()) + 0.25 * s;
   }
 }
 
@@ -42,7 +43,7 @@ TEST(HistoryStore, RemapCarriesActiveEntriesByKeyAndStartsNewOnesAtZero) {
   h.Remap(next);
   ASSERT_EQ(h.size(), next.size());
   for (std::size_t i = 0; i < next.size(); ++i) {
-    const std::uint64_t a = next[i].a;
+    const std::uint64_t a = next[i].a();
     const bool carried = a % 2 == 0 && a <= 18 && a != 8;
     EXPECT_EQ(h.Active(i), carried) << "a = " << a;
     for (int s = 0; s < 3; ++s) {
@@ -78,7 +79,7 @@ TEST(HistoryStore, RemapOfManyKeysIsTheSameOnOneAndTwoThreads) {
     EXPECT_EQ(h.NumActive(), 15000u);
     for (std::size_t i = 0; i < h.size(); ++i) {
       if (!h.Active(i)) continue;
-      EXPECT_EQ(h.Slots(i)[1], static_cast<double>(new_keys[i].a) + 0.25);
+      EXPECT_EQ(h.Slots(i)[1], static_cast<double>(new_keys[i].a()) + 0.25);
     }
   }
   omp_set_num_threads(omp_get_num_procs());
