@@ -1,5 +1,6 @@
 #include "seedbed/io/snapshot.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "seedbed/core/error.h"
@@ -109,36 +110,51 @@ void SnapshotWriter::Write(const dynamics::World& world) {
   const double t = world.time();
   const std::size_t m = s.NumSpheres(), n = s.NumClumps();
   const auto& per = world.options().periodic;
-  std::vector<double> pos(3 * m), vel(3 * m), speed(m);
-  for (std::size_t i = 0; i < m; ++i) {
+  // One field at a time through one buffer (the largest field is 4 doubles per clump), so a
+  // frame costs no more memory than that while it is written.
+  std::vector<double> buf;
+  buf.reserve(std::max(3 * m, 4 * n));
+  auto sphere_field = [&](int width, auto&& fill) {
+    buf.resize(width * m);
+    for (std::size_t i = 0; i < m; ++i) fill(i, buf.data() + width * i);
+  };
+  auto velocity_of = [&](std::size_t i) {
     const int c = s.sphere_clump[i];
+    return Vec3(s.velocity[c] +
+                s.angular_velocity[c].cross(s.sphere_world[i].centre - s.position[c]));
+  };
+  sphere_field(3, [&](std::size_t i, double* out) {
     Vec3 x = s.sphere_world[i].centre;
     if (per.Enabled()) {
       const double L = per.Length();
       x[per.axis] -= L * std::floor((x[per.axis] - per.lo) / L);
     }
-    const Vec3 v =
-        s.velocity[c] + s.angular_velocity[c].cross(s.sphere_world[i].centre - s.position[c]);
-    for (int k = 0; k < 3; ++k) pos[3 * i + k] = x[k], vel[3 * i + k] = v[k];
-    speed[i] = v.norm();
-  }
-  seg.sphere_position.Append(step, t, pos);
-  seg.sphere_velocity.Append(step, t, vel);
-  seg.sphere_speed.Append(step, t, speed);
-  std::vector<double> cp(3 * n), co(4 * n), cv(3 * n), cw(3 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      cp[3 * i + k] = s.position[i][k];
-      cv[3 * i + k] = s.velocity[i][k];
-      cw[3 * i + k] = s.angular_velocity[i][k];
+    for (int k = 0; k < 3; ++k) out[k] = x[k];
+  });
+  seg.sphere_position.Append(step, t, buf);
+  sphere_field(3, [&](std::size_t i, double* out) {
+    const Vec3 v = velocity_of(i);
+    for (int k = 0; k < 3; ++k) out[k] = v[k];
+  });
+  seg.sphere_velocity.Append(step, t, buf);
+  sphere_field(1, [&](std::size_t i, double* out) { out[0] = velocity_of(i).norm(); });
+  seg.sphere_speed.Append(step, t, buf);
+  auto clump_vectors = [&](const std::vector<Vec3>& v, auto& series) {
+    buf.resize(3 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) buf[3 * i + k] = v[i][k];
     }
+    series.Append(step, t, buf);
+  };
+  clump_vectors(s.position, seg.clump_position);
+  buf.resize(4 * n);
+  for (std::size_t i = 0; i < n; ++i) {
     const Quat& q = s.orientation[i];
-    co[4 * i] = q.w(), co[4 * i + 1] = q.x(), co[4 * i + 2] = q.y(), co[4 * i + 3] = q.z();
+    buf[4 * i] = q.w(), buf[4 * i + 1] = q.x(), buf[4 * i + 2] = q.y(), buf[4 * i + 3] = q.z();
   }
-  seg.clump_position.Append(step, t, cp);
-  seg.clump_orientation.Append(step, t, co);
-  seg.clump_velocity.Append(step, t, cv);
-  seg.clump_omega.Append(step, t, cw);
+  seg.clump_orientation.Append(step, t, buf);
+  clump_vectors(s.velocity, seg.clump_velocity);
+  clump_vectors(s.angular_velocity, seg.clump_omega);
   ++frames_;
 }
 
