@@ -8,61 +8,85 @@ namespace seedbed::contact {
 
 void HistoryStore::SetStride(int stride) {
   if (stride == stride_) return;
-  if (!keys_.empty()) throw InternalError("HistoryStore::SetStride on a non-empty store");
+  if (size_ != 0 || !pending_.keys.empty()) {
+    throw InternalError("HistoryStore::SetStride on a non-empty store");
+  }
   stride_ = stride;
 }
 
+namespace {
+// Entries are handled in chunks of this many, which the threads share; no result depends on
+// the cut.
+constexpr std::size_t kChunk = 8192;
+}  // namespace
+
+void HistoryStore::Detach(std::span<const collision::PairKey> keys) {
+  if (size_ == 0) return;
+  if (keys.size() != size_ || !pending_.keys.empty()) {
+    throw InternalError("HistoryStore::Detach: the keys are not those of the store");
+  }
+  const std::size_t stride = static_cast<std::size_t>(stride_);
+  const auto n_chunks = static_cast<std::int64_t>((size_ + kChunk - 1) / kChunk);
+  // The active entries of each chunk are counted, then copied to their places in order.
+  std::vector<std::size_t> start(n_chunks + 1, 0);
+#pragma omp parallel for schedule(static) if (n_chunks > 1)
+  for (std::int64_t c = 0; c < n_chunks; ++c) {
+    const std::size_t lo = static_cast<std::size_t>(c) * kChunk;
+    const std::size_t hi = std::min(size_, lo + kChunk);
+    start[c + 1] =
+        static_cast<std::size_t>(std::count(active_.begin() + lo, active_.begin() + hi, 1));
+  }
+  for (std::int64_t c = 0; c < n_chunks; ++c) start[c + 1] += start[c];
+  pending_.keys.resize(start[n_chunks]);
+  pending_.values.resize(start[n_chunks] * stride);
+#pragma omp parallel for schedule(static) if (n_chunks > 1)
+  for (std::int64_t c = 0; c < n_chunks; ++c) {
+    const std::size_t lo = static_cast<std::size_t>(c) * kChunk;
+    const std::size_t hi = std::min(size_, lo + kChunk);
+    std::size_t to = start[c];
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (!active_[i]) continue;
+      pending_.keys[to] = keys[i];
+      std::copy_n(values_.data() + i * stride, stride, pending_.values.data() + to * stride);
+      ++to;
+    }
+  }
+  decltype(values_)().swap(values_);
+  decltype(active_)().swap(active_);
+  size_ = 0;
+}
+
 void HistoryStore::Remap(std::span<const collision::PairKey> keys) {
+  if (size_ != 0) throw InternalError("HistoryStore::Remap: Detach first");
   const std::size_t n = keys.size();
   const std::size_t stride = static_cast<std::size_t>(stride_);
-  // Fresh buffers, filled below (the old ones are freed at the end: keeping them for the next
-  // remap would add their size to the peak memory of everything else).
-  decltype(values_) values(n * stride);
-  decltype(active_) active(n);
-  // Each new key looks for itself in the old (sorted) list: a merge, cut into chunks of the new
-  // list that start with a binary search in the old one, so the threads share it. The result
-  // does not depend on the cut.
-  constexpr std::size_t kChunk = 8192;
+  const std::vector<collision::PairKey>& old = pending_.keys;
+  // Fresh buffers, filled on the threads (no serial zeroing first).
+  values_.resize(n * stride);
+  active_.resize(n);
+  // Each new key looks for itself among the entries set aside (sorted): a merge, cut into chunks
+  // of the new list that start with a binary search among them.
   const auto n_chunks = static_cast<std::int64_t>((n + kChunk - 1) / kChunk);
 #pragma omp parallel for schedule(static) if (n_chunks > 1)
   for (std::int64_t c = 0; c < n_chunks; ++c) {
     const std::size_t lo = static_cast<std::size_t>(c) * kChunk;
     const std::size_t hi = std::min(n, lo + kChunk);
-    std::size_t i = static_cast<std::size_t>(
-        std::lower_bound(keys_.begin(), keys_.end(), keys[lo]) - keys_.begin());
+    std::size_t i =
+        static_cast<std::size_t>(std::lower_bound(old.begin(), old.end(), keys[lo]) - old.begin());
     for (std::size_t j = lo; j < hi; ++j) {
-      while (i < keys_.size() && keys_[i] < keys[j]) ++i;
-      double* to = values.data() + j * stride;
-      if (i < keys_.size() && keys_[i] == keys[j] && active_[i]) {
-        std::copy_n(values_.data() + i * stride, stride, to);
-        active[j] = 1;
+      while (i < old.size() && old[i] < keys[j]) ++i;
+      double* to = values_.data() + j * stride;
+      if (i < old.size() && old[i] == keys[j]) {
+        std::copy_n(pending_.values.data() + i * stride, stride, to);
+        active_[j] = 1;
       } else {
         std::fill_n(to, stride, 0.0);
-        active[j] = 0;
+        active_[j] = 0;
       }
     }
   }
-  values_.swap(values);
-  active_.swap(active);
-  keys_.resize(n);
-#pragma omp parallel for schedule(static) if (n_chunks > 1)
-  for (std::int64_t c = 0; c < n_chunks; ++c) {
-    const std::size_t lo = static_cast<std::size_t>(c) * kChunk;
-    std::copy(keys.begin() + lo, keys.begin() + std::min(n, lo + kChunk), keys_.begin() + lo);
-  }
-  // Restored entries (after a checkpoint) go to their keys.
-  if (!pending_.keys.empty()) {
-    std::size_t j = 0;
-    for (std::size_t i = 0; i < pending_.keys.size(); ++i) {
-      while (j < n && keys_[j] < pending_.keys[i]) ++j;
-      if (j == n) break;
-      if (keys_[j] == pending_.keys[i]) {
-        std::copy_n(pending_.values.data() + i * stride, stride, values_.data() + j * stride);
-        active_[j] = 1;
-      }
-    }
-    pending_ = {};
-  }
+  size_ = n;
+  pending_ = {};
 }
 
 void HistoryStore::Reset(std::size_t i) {
@@ -74,11 +98,15 @@ std::size_t HistoryStore::NumActive() const {
   return static_cast<std::size_t>(std::count(active_.begin(), active_.end(), 1));
 }
 
-HistoryStore::Entries HistoryStore::ActiveEntries() const {
+HistoryStore::Entries HistoryStore::ActiveEntries(std::span<const collision::PairKey> keys) const {
+  if (size_ == 0) return pending_;
+  if (keys.size() != size_) {
+    throw InternalError("HistoryStore::ActiveEntries: the keys are not those of the store");
+  }
   Entries e;
-  for (std::size_t i = 0; i < keys_.size(); ++i) {
+  for (std::size_t i = 0; i < size_; ++i) {
     if (!active_[i]) continue;
-    e.keys.push_back(keys_[i]);
+    e.keys.push_back(keys[i]);
     e.values.insert(e.values.end(), values_.begin() + i * stride_,
                     values_.begin() + (i + 1) * stride_);
   }
@@ -93,6 +121,9 @@ void HistoryStore::Restore(Entries entries) {
   if (!std::is_sorted(entries.keys.begin(), entries.keys.end())) {
     Fail("contact history: keys are not sorted");
   }
+  decltype(values_)().swap(values_);
+  decltype(active_)().swap(active_);
+  size_ = 0;
   pending_ = std::move(entries);
 }
 

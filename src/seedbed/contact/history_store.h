@@ -1,13 +1,15 @@
 // Per-contact history in one flat buffer (DESIGN decision 4), keyed by the sphere-pair key.
 //
-// The store mirrors a sorted key list (the neighbour list's): entry i belongs to keys[i] and has
-// `stride` doubles plus an "active" flag. Remap() moves the store to a new key list by a merge of
-// the two sorted lists, so the history of a contact survives neighbour-list rebuilds; entries of
-// new keys start inactive and zeroed. The force pass zeroes and deactivates an entry as soon as
-// its contact separates, so a contact that ends and starts again begins afresh.
+// The store mirrors a sorted key list (the neighbour list's) without a copy of it: entry i
+// belongs to keys[i] and has `stride` doubles plus an "active" flag. Before the list is rebuilt,
+// Detach(keys) sets the active entries aside with their keys (a third of the entries of a
+// settled bed) and frees the rest; after it, Remap(new keys) places them by a merge of the two
+// sorted lists, so the history of a contact survives neighbour-list rebuilds; entries of new
+// keys start inactive and zeroed. The force pass zeroes and deactivates an entry as soon as its
+// contact separates, so a contact that ends and starts again begins afresh.
 //
-// Checkpoints carry only active entries (ActiveEntries()); Restore() hands them back and the
-// next Remap() places them.
+// Checkpoints carry only active entries (ActiveEntries()); Restore() sets them aside as Detach
+// does, and the next Remap() places them.
 #pragma once
 
 #include <cstdint>
@@ -47,10 +49,15 @@ class HistoryStore {
 
   void SetStride(int stride);
   int stride() const { return stride_; }
-  std::size_t size() const { return keys_.size(); }
+  std::size_t size() const { return size_; }
 
-  // Moves the store to `keys` (strictly increasing). Active entries whose key is absent from
-  // `keys` are dropped (they were separated by more than the skin, so they cannot be touching).
+  // Sets the active entries aside with their keys (`keys` is the list the store mirrors, of
+  // size()) and frees the buffers: size() becomes 0 until the next Remap. Nothing to do when the
+  // store is already empty (entries restored from a checkpoint stay set aside).
+  void Detach(std::span<const collision::PairKey> keys);
+  // Mirrors `keys` (strictly increasing) from an empty store: the entries set aside go to their
+  // keys; those whose key is absent from `keys` are dropped (they were separated by more than
+  // the skin, so they cannot be touching).
   void Remap(std::span<const collision::PairKey> keys);
 
   double* Slots(std::size_t i) { return values_.data() + i * stride_; }
@@ -65,17 +72,19 @@ class HistoryStore {
     std::vector<collision::PairKey> keys;
     std::vector<double> values;  // keys.size() * stride
   };
-  Entries ActiveEntries() const;
-  // Entries to place at the next Remap (after loading a checkpoint). Throws seedbed::Error if
-  // the value count does not match keys x stride.
+  // The active entries (`keys` as for Detach), and those set aside and not yet placed.
+  Entries ActiveEntries(std::span<const collision::PairKey> keys) const;
+  // Entries to place at the next Remap (after loading a checkpoint), in place of any held now.
+  // Throws seedbed::Error if the value count does not match keys x stride or the keys are not
+  // sorted.
   void Restore(Entries entries);
 
  private:
   int stride_;
-  std::vector<collision::PairKey> keys_;
+  std::size_t size_ = 0;
   std::vector<double, UninitializedAllocator<double>> values_;
   std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>> active_;
-  Entries pending_;
+  Entries pending_;  // set aside by Detach or Restore, placed by Remap
 };
 
 }  // namespace seedbed::contact

@@ -187,7 +187,10 @@ void World::Rebuild(collision::NeighborList::Rebuild kind) {
   spheres_moved_ = false;
   std::vector<std::string> names;
   for (const auto& m : setup_.materials) names.push_back(m.name);
+  // The histories set their active entries aside while the lists are rebuilt.
+  geometry_history_.Detach(list_.geometry_keys());
   if (kind == collision::NeighborList::Rebuild::kFull) {
+    sphere_history_.Detach(list_.sphere_keys());
     bool partial = false;
     if (options_.partial_rebuild && !topology_changed_) {
       const std::vector<int> moved = MovedClumps();

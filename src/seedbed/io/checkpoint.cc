@@ -27,8 +27,9 @@ std::vector<Vec3> Vec3s(const Matrix<double>& m) {
   return out;
 }
 
-void WriteHistory(Group& group, const contact::HistoryStore& store) {
-  const auto entries = store.ActiveEntries();
+void WriteHistory(Group& group, const contact::HistoryStore& store,
+                  std::span<const collision::PairKey> list_keys) {
+  const auto entries = store.ActiveEntries(list_keys);
   std::vector<std::int64_t> keys;
   keys.reserve(3 * entries.keys.size());
   for (const auto& k : entries.keys) {
@@ -119,9 +120,11 @@ void WriteCheckpoint(const std::string& path, const dynamics::World& world,
     }
     Group h = f.CreateGroup("history");
     Group hs = h.CreateGroup("spheres");
-    WriteHistory(hs, const_cast<dynamics::World&>(world).sphere_history());
+    WriteHistory(hs, const_cast<dynamics::World&>(world).sphere_history(),
+                 world.neighbor_list().sphere_keys());
     Group hg = h.CreateGroup("geometry");
-    WriteHistory(hg, const_cast<dynamics::World&>(world).geometry_history());
+    WriteHistory(hg, const_cast<dynamics::World&>(world).geometry_history(),
+                 world.neighbor_list().geometry_keys());
 
     Group e = f.CreateGroup("energy");
     const auto& ledger = world.energy_ledger();

@@ -5,6 +5,8 @@
 
 #include <vector>
 
+#include "seedbed/core/error.h"
+
 namespace seedbed::contact {
 namespace {
 
@@ -37,6 +39,11 @@ TEST(HistoryStore, RemapCarriesActiveEntriesByKeyAndStartsNewOnesAtZero) {
   Fill(h, first, 1);
   h.Reset(4);  // a = 8 ends: zeroed and inactive
   EXPECT_EQ(h.NumActive(), 9u);
+  EXPECT_THROW(h.Remap(first), InternalError) << "a store that mirrors a list is detached first";
+  EXPECT_THROW(h.Detach({first.data(), first.size() - 1}), InternalError) << "keys of another size";
+  h.Detach(first);
+  EXPECT_EQ(h.size(), 0u);
+  EXPECT_EQ(h.ActiveEntries({}).keys.size(), 9u) << "set aside: the active entries only";
   // The new list drops a = 0 and 2, keeps the rest and adds the odd ones in between.
   std::vector<PairKey> next;
   for (std::uint64_t a = 3; a < 22; ++a) next.push_back(Key(a, a + 1));
@@ -66,6 +73,7 @@ TEST(HistoryStore, RemapOfManyKeysIsTheSameOnOneAndTwoThreads) {
     HistoryStore h(2);
     h.Remap(old_keys);
     Fill(h, old_keys, 2);
+    h.Detach(old_keys);
     h.Remap(new_keys);
     std::vector<double> s;
     std::vector<bool> a;
@@ -100,7 +108,7 @@ TEST(HistoryStore, RestoredEntriesArePlacedByTheNextRemap) {
   EXPECT_TRUE(h.Active(9));
   EXPECT_EQ(h.Slots(4)[0], 1);
   EXPECT_EQ(h.Slots(9)[1], 4);
-  const auto back = h.ActiveEntries();
+  const auto back = h.ActiveEntries(keys);
   EXPECT_EQ(back.keys, (std::vector<PairKey>{Key(4, 5), Key(9, 10)}));
   EXPECT_EQ(back.values, (std::vector<double>{1, 2, 3, 4}));
 }
