@@ -87,6 +87,71 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
   EXPECT_EQ(one->world->geometries()[0].wrench.force, two->world->geometries()[0].wrench.force);
 }
 
+// The force pass keeps results for the touching pairs only, at places handed out as the blocks
+// finish: a pair has a result exactly when its spheres overlap, the places are distinct and as
+// many as the contacts, the values of each pair are the same bits on one and two threads
+// (wherever they landed), and a pair that separates loses its result at the next pass.
+TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
+  auto bed = MakeBed();
+  bed->world->Run(3000);
+  dynamics::World& w = *bed->world;  // read only (the history accessors are not const)
+  const auto& pairs = w.neighbor_list().sphere_pairs();
+  const Vec3 period = w.neighbor_list().Period();
+  const contact::ForcePass pass(w.contact_setup().models);
+  const int saved = omp_get_max_threads();
+  std::vector<contact::PairForces> forces(2);
+  std::int64_t contacts = 0;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    // Copies: the pass updates the histories.
+    contact::HistoryStore sh = w.sphere_history(), gh = w.geometry_history();
+    contact::PairForces geometry;
+    contacts = pass.Run(w.store(), w.geometries(), w.neighbor_list(), w.dt(), sh, gh,
+                        forces[threads - 1], geometry)
+                   .sphere_contacts;
+  }
+  omp_set_num_threads(saved);
+  ASSERT_GT(contacts, 200) << "the bed must be in contact";
+  const particles::ParticleStore& s = w.store();
+  std::vector<char> used(pairs.size(), 0);
+  std::int64_t with_result = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto& a = s.sphere_world[pairs[k].sphere_a];
+    const auto& b = s.sphere_world[pairs[k].sphere_b];
+    const double d = (b.centre + pairs[k].image * period - a.centre).norm();
+    const contact::PairResult* one = forces[0].Of(k);
+    const contact::PairResult* two = forces[1].Of(k);
+    ASSERT_EQ(one != nullptr, d < a.radius + b.radius) << "pair " << k;
+    ASSERT_EQ(one != nullptr, two != nullptr) << "pair " << k;
+    if (!one) continue;
+    ++with_result;
+    const std::uint32_t slot = forces[0].slot[k];
+    ASSERT_LT(slot, static_cast<std::uint32_t>(contacts));
+    EXPECT_FALSE(used[slot]) << "two pairs share place " << slot;
+    used[slot] = 1;
+    EXPECT_EQ(std::memcmp(one, two, sizeof(contact::PairResult)), 0) << "pair " << k;
+  }
+  EXPECT_EQ(with_result, contacts);
+
+  // One clump lifted far above the bed: the same list, and its pairs have no result any more.
+  particles::ParticleStore lifted = s;
+  const int c = pairs[forces[0].slot.size() / 2].clump_a;
+  lifted.position[c].z() += 1.0;
+  lifted.UpdateSphereWorld();
+  contact::HistoryStore sh = w.sphere_history(), gh = w.geometry_history();
+  contact::PairForces geometry;
+  pass.Run(s, w.geometries(), w.neighbor_list(), w.dt(), sh, gh, forces[0], geometry);
+  pass.Run(lifted, w.geometries(), w.neighbor_list(), w.dt(), sh, gh, forces[0], geometry);
+  int checked = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    if (pairs[k].clump_a != c && pairs[k].clump_b != c) continue;
+    EXPECT_EQ(forces[0].Of(k), nullptr) << "pair " << k << " of the lifted clump";
+    EXPECT_FALSE(sh.Active(k));
+    ++checked;
+  }
+  EXPECT_GT(checked, 0);
+}
+
 // Rebuilding only the pairs of the clumps that moved keeps every pair that can touch, so the
 // forces, and the motion, are those of full rebuilds to the bit, with far fewer full builds.
 TEST(Determinism, PartialRebuildsGiveTheBitsOfFullRebuilds) {
