@@ -22,7 +22,7 @@ constexpr std::size_t kChunk = 8192;
 
 void HistoryStore::Detach(std::span<const collision::PairKey> keys) {
   if (size_ == 0) return;
-  if (keys.size() != size_ || !pending_.keys.empty()) {
+  if (keys.size() != size_) {
     throw InternalError("HistoryStore::Detach: the keys are not those of the store");
   }
   const std::size_t stride = static_cast<std::size_t>(stride_);
@@ -37,8 +37,9 @@ void HistoryStore::Detach(std::span<const collision::PairKey> keys) {
         static_cast<std::size_t>(std::count(active_.begin() + lo, active_.begin() + hi, 1));
   }
   for (std::int64_t c = 0; c < n_chunks; ++c) start[c + 1] += start[c];
-  pending_.keys.resize(start[n_chunks]);
-  pending_.values.resize(start[n_chunks] * stride);
+  Entries aside;
+  aside.keys.resize(start[n_chunks]);
+  aside.values.resize(start[n_chunks] * stride);
 #pragma omp parallel for schedule(static) if (n_chunks > 1)
   for (std::int64_t c = 0; c < n_chunks; ++c) {
     const std::size_t lo = static_cast<std::size_t>(c) * kChunk;
@@ -46,14 +47,38 @@ void HistoryStore::Detach(std::span<const collision::PairKey> keys) {
     std::size_t to = start[c];
     for (std::size_t i = lo; i < hi; ++i) {
       if (!active_[i]) continue;
-      pending_.keys[to] = keys[i];
-      std::copy_n(values_.data() + i * stride, stride, pending_.values.data() + to * stride);
+      aside.keys[to] = keys[i];
+      std::copy_n(values_.data() + i * stride, stride, aside.values.data() + to * stride);
       ++to;
     }
   }
   decltype(values_)().swap(values_);
   decltype(active_)().swap(active_);
   size_ = 0;
+  if (pending_.keys.empty()) {
+    pending_ = std::move(aside);
+    return;
+  }
+  // Entries restored while the store mirrored a list: merged in, and they win over an entry of
+  // the same key.
+  Entries merged;
+  merged.keys.reserve(aside.keys.size() + pending_.keys.size());
+  merged.values.reserve(merged.keys.capacity() * stride);
+  std::size_t a = 0, r = 0;
+  auto take = [&](const Entries& from, std::size_t i) {
+    merged.keys.push_back(from.keys[i]);
+    merged.values.insert(merged.values.end(), from.values.begin() + i * stride,
+                         from.values.begin() + (i + 1) * stride);
+  };
+  while (a < aside.keys.size() || r < pending_.keys.size()) {
+    if (r == pending_.keys.size() || (a < aside.keys.size() && aside.keys[a] < pending_.keys[r])) {
+      take(aside, a++);
+    } else {
+      if (a < aside.keys.size() && aside.keys[a] == pending_.keys[r]) ++a;
+      take(pending_, r++);
+    }
+  }
+  pending_ = std::move(merged);
 }
 
 void HistoryStore::Remap(std::span<const collision::PairKey> keys) {
@@ -121,9 +146,6 @@ void HistoryStore::Restore(Entries entries) {
   if (!std::is_sorted(entries.keys.begin(), entries.keys.end())) {
     Fail("contact history: keys are not sorted");
   }
-  decltype(values_)().swap(values_);
-  decltype(active_)().swap(active_);
-  size_ = 0;
   pending_ = std::move(entries);
 }
 

@@ -8,8 +8,8 @@
 // keys start inactive and zeroed. The force pass zeroes and deactivates an entry as soon as its
 // contact separates, so a contact that ends and starts again begins afresh.
 //
-// Checkpoints carry only active entries (ActiveEntries()); Restore() sets them aside as Detach
-// does, and the next Remap() places them.
+// Checkpoints carry only active entries (ActiveEntries()); Restore() hands them back, Detach()
+// sets them aside with the active ones, and the next Remap() places them.
 #pragma once
 
 #include <cstdint>
@@ -52,8 +52,9 @@ class HistoryStore {
   std::size_t size() const { return size_; }
 
   // Sets the active entries aside with their keys (`keys` is the list the store mirrors, of
-  // size()) and frees the buffers: size() becomes 0 until the next Remap. Nothing to do when the
-  // store is already empty (entries restored from a checkpoint stay set aside).
+  // size()), with any restored entries (which win over an entry of the same key), and frees the
+  // buffers: size() becomes 0 until the next Remap. Nothing to do when the store is already
+  // empty (restored entries stay set aside).
   void Detach(std::span<const collision::PairKey> keys);
   // Mirrors `keys` (strictly increasing) from an empty store: the entries set aside go to their
   // keys; those whose key is absent from `keys` are dropped (they were separated by more than
@@ -74,9 +75,9 @@ class HistoryStore {
   };
   // The active entries (`keys` as for Detach), and those set aside and not yet placed.
   Entries ActiveEntries(std::span<const collision::PairKey> keys) const;
-  // Entries to place at the next Remap (after loading a checkpoint), in place of any held now.
-  // Throws seedbed::Error if the value count does not match keys x stride or the keys are not
-  // sorted.
+  // Entries to place at the next Remap (after loading a checkpoint); until then the store keeps
+  // mirroring its list. Throws seedbed::Error if the value count does not match keys x stride or
+  // the keys are not sorted.
   void Restore(Entries entries);
 
  private:

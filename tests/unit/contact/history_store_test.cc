@@ -113,6 +113,32 @@ TEST(HistoryStore, RestoredEntriesArePlacedByTheNextRemap) {
   EXPECT_EQ(back.values, (std::vector<double>{1, 2, 3, 4}));
 }
 
+// Entries restored while the store mirrors a list (a tile of soil added under a running roller)
+// leave it mirroring that list until the next rebuild, which places them with the active
+// entries; a restored entry wins over an active one of the same key.
+TEST(HistoryStore, EntriesRestoredWhileMirroringAListJoinTheActiveOnesAtTheNextRebuild) {
+  HistoryStore h(2);
+  const auto keys = Keys(6, 1);  // a = 0 .. 5
+  h.Remap(keys);
+  Fill(h, keys, 2);  // a = 0, 2, 4 active with slots (a, a + 0.25)
+  HistoryStore::Entries e;
+  e.keys = {Key(2, 3), Key(5, 6), Key(7, 8)};
+  e.values = {-1, -2, -3, -4, -5, -6};
+  h.Restore(e);
+  ASSERT_EQ(h.size(), keys.size()) << "still mirrors its list";
+  EXPECT_EQ(h.Slots(4)[0], 4);
+  h.Detach(keys);
+  const auto next = Keys(9, 1);  // a = 0 .. 8
+  h.Remap(next);
+  EXPECT_EQ(h.NumActive(), 5u);  // 0 and 4 carried; 2 (restored over), 5 and 7 restored
+  EXPECT_EQ(h.Slots(0)[1], 0.25);
+  EXPECT_EQ(h.Slots(2)[0], -1);
+  EXPECT_EQ(h.Slots(4)[1], 4.25);
+  EXPECT_EQ(h.Slots(5)[1], -4);
+  EXPECT_EQ(h.Slots(7)[0], -5);
+  EXPECT_FALSE(h.Active(3));
+}
+
 TEST(HistoryStore, RestoreRejectsMismatchedOrUnsortedEntries) {
   HistoryStore h(2);
   HistoryStore::Entries e;
