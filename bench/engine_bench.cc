@@ -174,10 +174,11 @@ void BM_Integrate(benchmark::State& state, const std::string& scene) {
   checks.limit2 = 0.25 * w.options().skin * w.options().skin;
   checks.domain = w.options().domain;
   checks.periodic_axis = w.options().periodic.axis;
+  dynamics::PairRuns runs;
   for (auto _ : state) {
     const dynamics::AdvanceFlags flags = dynamics::AdvanceClumps(
         w.neighbor_list().sphere_pairs(), w.neighbor_list().geometry_pairs(), sphere_forces,
-        geometry_forces, w.options().gravity, w.dt(), checks, store);
+        geometry_forces, w.options().gravity, w.dt(), checks, store, &runs);
     benchmark::DoNotOptimize(flags);
   }
   state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(store.NumSpheres()));

@@ -15,6 +15,7 @@ namespace {
 // contributions add up in increasing pair index whatever the range. The clump arrays stay in
 // cache; a gather of each clump's pairs by index missed it for nearly every side b.
 void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
+              std::span<const std::array<std::int32_t, 2>> runs,
               std::span<const collision::GeometryPair> gpairs,
               const contact::PairForces& sphere_forces, const contact::PairForces& geometry_forces,
               particles::ParticleStore& store) {
@@ -28,34 +29,38 @@ void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
   // The pairs of one clump as side a are consecutive (sorted by a's key within a class), and no
   // pair among them has that clump as side b (side a has the lower id), so a run's side a is
   // summed in registers and stored once, in the same order as one pair at a time.
-  const std::size_t n = pairs.size();
-  std::size_t k = 0;
-  while (k < n) {
-    const std::int32_t a = pairs[k].clump_a;
-    const bool own_a = mine(a);
-    Vec3 f = own_a ? store.force[a] : Vec3::Zero();
-    Vec3 t = own_a ? store.torque[a] : Vec3::Zero();
-    double r = own_a ? store.rolling[a] : 0;
-    for (; k < n && pairs[k].clump_a == a; ++k) {
-      // A pair without a result (not touching) adds nothing.
-      const contact::PairResult* res = sphere_forces.Of(k);
-      if (!res) continue;
+  // Only the runs of pairs with one of these clumps on a side (all of a clump's side-a pairs
+  // lie in one run), in ascending order: the same sums as a walk through every pair.
+  for (const auto& run : runs) {
+    const std::size_t n = static_cast<std::size_t>(run[1]);
+    std::size_t k = static_cast<std::size_t>(run[0]);
+    while (k < n) {
+      const std::int32_t a = pairs[k].clump_a;
+      const bool own_a = mine(a);
+      Vec3 f = own_a ? store.force[a] : Vec3::Zero();
+      Vec3 t = own_a ? store.torque[a] : Vec3::Zero();
+      double r = own_a ? store.rolling[a] : 0;
+      for (; k < n && pairs[k].clump_a == a; ++k) {
+        // A pair without a result (not touching) adds nothing.
+        const contact::PairResult* res = sphere_forces.Of(k);
+        if (!res) continue;
+        if (own_a) {
+          f -= res->force;
+          t += res->torque_a;
+          r += res->rolling_a;
+        }
+        const std::int32_t b = pairs[k].clump_b;
+        if (mine(b)) {
+          store.force[b] += res->force;
+          store.torque[b] += res->torque_b;
+          store.rolling[b] += res->rolling_b;
+        }
+      }
       if (own_a) {
-        f -= res->force;
-        t += res->torque_a;
-        r += res->rolling_a;
+        store.force[a] = f;
+        store.torque[a] = t;
+        store.rolling[a] = r;
       }
-      const std::int32_t b = pairs[k].clump_b;
-      if (mine(b)) {
-        store.force[b] += res->force;
-        store.torque[b] += res->torque_b;
-        store.rolling[b] += res->rolling_b;
-      }
-    }
-    if (own_a) {
-      store.force[a] = f;
-      store.torque[a] = t;
-      store.rolling[a] = r;
     }
   }
   for (std::size_t g = 0; g < gpairs.size(); ++g) {
@@ -186,19 +191,51 @@ AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
                            std::span<const collision::GeometryPair> gpairs,
                            const contact::PairForces& sphere_forces,
                            const contact::PairForces& geometry_forces, const Vec3& gravity,
-                           double dt, const AdvanceChecks& checks,
-                           particles::ParticleStore& store) {
+                           double dt, const AdvanceChecks& checks, particles::ParticleStore& store,
+                           PairRuns* runs) {
   const int n = static_cast<int>(store.NumClumps());
   const std::vector<Vec3>* ref = checks.sphere_reference;
   const bool have_ref = ref && ref->size() == store.NumSpheres();
   int moved = have_ref ? 0 : 1;
   int exited = 0;
+  bool stale = false;
+  const std::array<std::int32_t, 2> all = {0, static_cast<std::int32_t>(pairs.size())};
 #pragma omp parallel reduction(| : moved, exited) if (n > 1000)
   {
     // Each thread sums and moves its own block of clumps: no barrier between the two.
     const std::int64_t threads = omp_get_num_threads(), t = omp_get_thread_num();
     const int lo = static_cast<int>(n * t / threads), hi = static_cast<int>(n * (t + 1) / threads);
-    SumPairs(lo, hi, pairs, gpairs, sphere_forces, geometry_forces, store);
+    std::span<const std::array<std::int32_t, 2>> my_runs(&all, 1);
+    if (runs && threads > 1) {
+#pragma omp single
+      {
+        stale = runs->generation != sphere_forces.generation || runs->pairs != pairs.size() ||
+                runs->clumps != n || runs->of_thread.size() != static_cast<std::size_t>(threads);
+        if (stale) {
+          runs->generation = sphere_forces.generation;
+          runs->pairs = pairs.size();
+          runs->clumps = n;
+          runs->of_thread.assign(threads, {});
+        }
+      }
+      auto& mine = runs->of_thread[t];
+      if (stale) {
+        // Once per list: the runs of pairs with a clump of [lo, hi) on a side.
+        const auto width = static_cast<std::uint32_t>(hi - lo);
+        auto in = [&](std::int32_t c) { return static_cast<std::uint32_t>(c - lo) < width; };
+        for (std::size_t k = 0; k < pairs.size(); ++k) {
+          if (!in(pairs[k].clump_a) && !in(pairs[k].clump_b)) continue;
+          const auto kk = static_cast<std::int32_t>(k);
+          if (!mine.empty() && mine.back()[1] == kk) {
+            ++mine.back()[1];
+          } else {
+            mine.push_back({kk, kk + 1});
+          }
+        }
+      }
+      my_runs = mine;
+    }
+    SumPairs(lo, hi, pairs, my_runs, gpairs, sphere_forces, geometry_forces, store);
     for (int i = lo; i < hi; ++i) {
       IntegrateClump(i, gravity, dt, store);
       store.UpdateClumpDerived(i);

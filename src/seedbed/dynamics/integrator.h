@@ -17,7 +17,10 @@
 // Everything is per clump with no shared writes, so results do not depend on the thread count.
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <span>
+#include <vector>
 
 #include "seedbed/collision/neighbor_list.h"
 #include "seedbed/contact/force_pass.h"
@@ -37,14 +40,28 @@ struct AdvanceFlags {
   bool exited = false;  // some clump left the domain
 };
 
+// Which sphere pairs each thread of AdvanceClumps visits: the runs [begin, end) of pair indices
+// with a clump of the thread's block on either side, found by each thread once per neighbour
+// list (the pair results' generation) and thread count, so that a thread does not step through
+// the pairs of the other threads' clumps at every step.
+struct PairRuns {
+  std::int64_t generation = -1;
+  std::size_t pairs = 0;
+  int clumps = 0;
+  std::vector<std::vector<std::array<std::int32_t, 2>>> of_thread;
+};
+
 // The dynamics stage in one pass over the clumps (one parallel region per step): the pair
 // results of each clump summed in pair order into store.force / store.torque / store.rolling,
-// the integration, the new sphere centres, and the checks the next step needs.
+// the integration, the new sphere centres, and the checks the next step needs. With `runs`
+// (kept by the caller from step to step) each thread visits only the pairs of its clumps; the
+// sums are the same bits either way.
 AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
                            std::span<const collision::GeometryPair> gpairs,
                            const contact::PairForces& sphere_forces,
                            const contact::PairForces& geometry_forces, const Vec3& gravity,
-                           double dt, const AdvanceChecks& checks, particles::ParticleStore& store);
+                           double dt, const AdvanceChecks& checks, particles::ParticleStore& store,
+                           PairRuns* runs = nullptr);
 
 // Free rotation of one body for dt: updates q (body -> world) with L fixed; inv_inertia holds the
 // inverse principal moments. Exposed for tests.

@@ -262,7 +262,7 @@ void World::Step() {
   checks.periodic_axis = options_.periodic.axis;
   const AdvanceFlags flags =
       AdvanceClumps(list_.sphere_pairs(), list_.geometry_pairs(), sphere_forces_, geometry_forces_,
-                    options_.gravity, options_.dt, checks, store_);
+                    options_.gravity, options_.dt, checks, store_, &pair_runs_);
   spheres_moved_ = flags.moved;
   if (flags.exited) HandleExits();
   ++step_;

@@ -23,6 +23,7 @@
 #include "seedbed/contact/force_pass.h"
 #include "seedbed/contact/history_store.h"
 #include "seedbed/contact/model.h"
+#include "seedbed/dynamics/integrator.h"
 #include "seedbed/geometry/geometry.h"
 #include "seedbed/particles/particle_store.h"
 
@@ -164,6 +165,7 @@ class World {
   contact::ForcePass force_pass_;
   contact::PairForces sphere_forces_;
   contact::PairForces geometry_forces_;
+  PairRuns pair_runs_;  // which pairs each thread sums (AdvanceClumps)
   contact::ForcePassStats stats_;
   StageTimes times_;
   EnergyLedger ledger_;
