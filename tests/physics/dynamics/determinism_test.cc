@@ -19,8 +19,8 @@ struct Bed {
   std::unique_ptr<dynamics::World> world;
 };
 
-// About 400 two- and three-sphere clumps dropped into a box periodic along y.
-std::unique_ptr<Bed> MakeBed(bool partial_rebuild = true) {
+// About 400 (or `count`) two- and three-sphere clumps dropped into a box periodic along y.
+std::unique_ptr<Bed> MakeBed(bool partial_rebuild = true, int count = 400) {
   auto bed = std::make_unique<Bed>();
   bed->model.kn = 2e3;
   bed->model.cn = 0.3;
@@ -28,7 +28,7 @@ std::unique_ptr<Bed> MakeBed(bool partial_rebuild = true) {
   bed->model.ct = 0.1;
   bed->model.mu = 0.4;
   dynamics::WorldOptions o =
-      testing::BoxOptions(2e-5, Vec3(-0.01, 0, -0.01), Vec3(0.11, 0.06, 0.3));
+      testing::BoxOptions(2e-5, Vec3(-0.01, 0, -0.01), Vec3(0.11, 0.06, 0.3 + 0.011 * count / 28));
   o.periodic = {1, 0.0, 0.06};
   o.skin = 0.001;
   o.proxy_slack = 0.001;
@@ -45,7 +45,7 @@ std::unique_ptr<Bed> MakeBed(bool partial_rebuild = true) {
     bed->world->AddGeometry(wall);
   }
   Rng rng(42);
-  for (int i = 0; i < 400; ++i) {
+  for (int i = 0; i < count; ++i) {
     particles::ClumpSpec c;
     const int k = 2 + static_cast<int>(rng.Index(2));
     for (int s = 0; s < k; ++s) {
@@ -150,6 +150,23 @@ TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
     ++checked;
   }
   EXPECT_GT(checked, 0);
+}
+
+// Above 1000 clumps the dynamics stage runs on the threads, each summing only the runs of pairs
+// of its own clumps (found again after each rebuild): the same bits as one thread's walk
+// through every pair.
+TEST(Determinism, ThreadsSummingTheirOwnPairRunsGiveTheBitsOfOneThread) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  auto one = MakeBed(true, 1400);
+  one->world->Run(2500);
+  omp_set_num_threads(2);
+  auto two = MakeBed(true, 1400);
+  two->world->Run(2500);
+  omp_set_num_threads(saved);
+  ASSERT_GT(one->world->last_stats().sphere_contacts, 100) << "the bed must be in contact";
+  EXPECT_GT(one->world->neighbor_list().num_builds(), 2);
+  EXPECT_TRUE(SameBits(one->world->store(), two->world->store()));
 }
 
 // Rebuilding only the pairs of the clumps that moved keeps every pair that can touch, so the
