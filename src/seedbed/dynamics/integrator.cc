@@ -10,6 +10,14 @@ namespace seedbed::dynamics {
 
 namespace {
 
+// Whether clump c is in the block [lo, lo + width) (one unsigned comparison).
+struct ClumpBlock {
+  int lo;
+  std::uint32_t width;
+  ClumpBlock(int lo_, int hi_) : lo(lo_), width(static_cast<std::uint32_t>(hi_ - lo_)) {}
+  bool Has(std::int32_t c) const { return static_cast<std::uint32_t>(c - lo) < width; }
+};
+
 // The pair results of the clumps in [lo, hi) summed into store.force / torque / rolling: a
 // scatter over the pairs in pair order (sphere pairs, then geometry pairs), so each clump's
 // contributions add up in increasing pair index whatever the range. The clump arrays stay in
@@ -24,19 +32,18 @@ void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
     store.torque[i].setZero();
     store.rolling[i] = 0;
   }
-  const auto width = static_cast<std::uint32_t>(hi - lo);
-  auto mine = [&](std::int32_t c) { return static_cast<std::uint32_t>(c - lo) < width; };
-  // The pairs of one clump as side a are consecutive (sorted by a's key within a class), and no
-  // pair among them has that clump as side b (side a has the lower id), so a run's side a is
-  // summed in registers and stored once, in the same order as one pair at a time.
-  // Only the runs of pairs with one of these clumps on a side (all of a clump's side-a pairs
-  // lie in one run), in ascending order: the same sums as a walk through every pair.
+  const ClumpBlock block(lo, hi);
+  // Only the runs of pairs with one of these clumps on a side are walked, in ascending order:
+  // the same sums as a walk through every pair. The pairs of one clump as side a are
+  // consecutive (sorted by a's key within a class) and lie in one run, and no pair among them
+  // has that clump as side b (side a has the lower id), so a clump's side a is summed in
+  // registers and stored once, in the same order as one pair at a time.
   for (const auto& run : runs) {
     const std::size_t n = static_cast<std::size_t>(run[1]);
     std::size_t k = static_cast<std::size_t>(run[0]);
     while (k < n) {
       const std::int32_t a = pairs[k].clump_a;
-      const bool own_a = mine(a);
+      const bool own_a = block.Has(a);
       Vec3 f = own_a ? store.force[a] : Vec3::Zero();
       Vec3 t = own_a ? store.torque[a] : Vec3::Zero();
       double r = own_a ? store.rolling[a] : 0;
@@ -50,7 +57,7 @@ void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
           r += res->rolling_a;
         }
         const std::int32_t b = pairs[k].clump_b;
-        if (mine(b)) {
+        if (block.Has(b)) {
           store.force[b] += res->force;
           store.torque[b] += res->torque_b;
           store.rolling[b] += res->rolling_b;
@@ -65,7 +72,7 @@ void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
   }
   for (std::size_t g = 0; g < gpairs.size(); ++g) {
     const std::int32_t c = gpairs[g].clump;
-    if (!mine(c)) continue;
+    if (!block.Has(c)) continue;
     const contact::PairResult* res = geometry_forces.Of(g);
     if (!res) continue;
     store.force[c] -= res->force;
@@ -198,7 +205,16 @@ AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
   const bool have_ref = ref && ref->size() == store.NumSpheres();
   int moved = have_ref ? 0 : 1;
   int exited = 0;
-  bool stale = false;
+  // The runs are found again (by each thread, for its block) after a rebuild or when the number
+  // of threads changed; a team of another size than planned walks every pair.
+  const int planned = n > 1000 ? omp_get_max_threads() : 1;
+  const bool stale = runs && planned > 1 &&
+                     (runs->generation != sphere_forces.generation ||
+                      runs->of_thread.size() != static_cast<std::size_t>(planned));
+  if (stale) {
+    runs->generation = sphere_forces.generation;
+    runs->of_thread.assign(planned, {});
+  }
   const std::array<std::int32_t, 2> all = {0, static_cast<std::int32_t>(pairs.size())};
 #pragma omp parallel reduction(| : moved, exited) if (n > 1000)
   {
@@ -206,25 +222,12 @@ AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
     const std::int64_t threads = omp_get_num_threads(), t = omp_get_thread_num();
     const int lo = static_cast<int>(n * t / threads), hi = static_cast<int>(n * (t + 1) / threads);
     std::span<const std::array<std::int32_t, 2>> my_runs(&all, 1);
-    if (runs && threads > 1) {
-#pragma omp single
-      {
-        stale = runs->generation != sphere_forces.generation || runs->pairs != pairs.size() ||
-                runs->clumps != n || runs->of_thread.size() != static_cast<std::size_t>(threads);
-        if (stale) {
-          runs->generation = sphere_forces.generation;
-          runs->pairs = pairs.size();
-          runs->clumps = n;
-          runs->of_thread.assign(threads, {});
-        }
-      }
+    if (runs && threads > 1 && runs->of_thread.size() == static_cast<std::size_t>(threads)) {
       auto& mine = runs->of_thread[t];
       if (stale) {
-        // Once per list: the runs of pairs with a clump of [lo, hi) on a side.
-        const auto width = static_cast<std::uint32_t>(hi - lo);
-        auto in = [&](std::int32_t c) { return static_cast<std::uint32_t>(c - lo) < width; };
+        const ClumpBlock block(lo, hi);
         for (std::size_t k = 0; k < pairs.size(); ++k) {
-          if (!in(pairs[k].clump_a) && !in(pairs[k].clump_b)) continue;
+          if (!block.Has(pairs[k].clump_a) && !block.Has(pairs[k].clump_b)) continue;
           const auto kk = static_cast<std::int32_t>(k);
           if (!mine.empty() && mine.back()[1] == kk) {
             ++mine.back()[1];

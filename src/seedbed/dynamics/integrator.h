@@ -45,9 +45,7 @@ struct AdvanceFlags {
 // list (the pair results' generation) and thread count, so that a thread does not step through
 // the pairs of the other threads' clumps at every step.
 struct PairRuns {
-  std::int64_t generation = -1;
-  std::size_t pairs = 0;
-  int clumps = 0;
+  std::int64_t generation = -1;  // of the pair results the runs were found for
   std::vector<std::vector<std::array<std::int32_t, 2>>> of_thread;
 };
 

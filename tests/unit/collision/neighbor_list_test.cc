@@ -48,25 +48,39 @@ Broadphase::Options PeriodicBox(BroadphaseAlgorithm algorithm) {
   return bo;
 }
 
-// Every sphere pair (a, b, image of b) of different clumps closer than the skin, side a the
-// clump with the lower id, by brute force over all pairs and the nearest periodic image along y
-// (period L).
-std::set<std::tuple<int, int, int>> SpherePairsWithinSkin(const ParticleStore& store, double skin,
-                                                          double L) {
-  std::set<std::tuple<int, int, int>> pairs;
+// Calls visit(p, q, image of q, d) for every pair of spheres of different clumps, p of the
+// clump with the lower id, by brute force over all pairs, with d the separation to the nearest
+// periodic image of q along y (period L).
+template <class Visit>
+void ForEachSpherePair(const ParticleStore& store, double L, Visit&& visit) {
   for (std::size_t p = 0; p < store.NumSpheres(); ++p) {
     for (std::size_t q = 0; q < store.NumSpheres(); ++q) {
       const int A = store.sphere_clump[p], B = store.sphere_clump[q];
       if (store.id[A] >= store.id[B]) continue;
       const Vec3 d0 = store.sphere_world[q].centre - store.sphere_world[p].centre;
       const int image = -static_cast<int>(std::lround(d0.y() / L));
-      const Vec3 d = d0 + Vec3(0, image * L, 0);
-      const double reach = store.sphere_radius[p] + store.sphere_radius[q] + skin;
-      if (d.squaredNorm() < reach * reach)
-        pairs.insert({static_cast<int>(p), static_cast<int>(q), image});
+      visit(static_cast<int>(p), static_cast<int>(q), image, Vec3(d0 + Vec3(0, image * L, 0)));
     }
   }
+}
+
+// Every sphere pair (a, b, image of b) of different clumps closer than the skin.
+std::set<std::tuple<int, int, int>> SpherePairsWithinSkin(const ParticleStore& store, double skin,
+                                                          double L) {
+  std::set<std::tuple<int, int, int>> pairs;
+  ForEachSpherePair(store, L, [&](int p, int q, int image, const Vec3& d) {
+    const double reach = store.sphere_radius[p] + store.sphere_radius[q] + skin;
+    if (d.squaredNorm() < reach * reach) pairs.insert({p, q, image});
+  });
   return pairs;
+}
+
+// The listed sphere pairs (a, b, image of b), checking that none is listed twice.
+std::set<std::tuple<int, int, int>> ListedSpherePairs(const NeighborList& list) {
+  std::set<std::tuple<int, int, int>> found;
+  for (const auto& sp : list.sphere_pairs()) found.insert({sp.sphere_a, sp.sphere_b, sp.image});
+  EXPECT_EQ(found.size(), list.sphere_pairs().size()) << "duplicate pairs";
+  return found;
 }
 
 // Every (sphere, geometry, image) within the skin of the three geometries of the seam tests,
@@ -105,11 +119,7 @@ TEST_P(NeighborListTest, MatchesBruteForceWithPeriodicImages) {
   list.Build(store, {}, bp, classes, {"soil"});
 
   const double L = 0.1;
-  const auto expected = SpherePairsWithinSkin(store, skin, L);
-  std::set<std::tuple<int, int, int>> found;
-  for (const auto& sp : list.sphere_pairs()) found.insert({sp.sphere_a, sp.sphere_b, sp.image});
-  EXPECT_EQ(found.size(), list.sphere_pairs().size()) << "duplicate pairs";
-  EXPECT_EQ(found, expected);
+  EXPECT_EQ(ListedSpherePairs(list), SpherePairsWithinSkin(store, skin, L));
   EXPECT_GT(bp.NumGhosts(), 0);
   EXPECT_TRUE(std::is_sorted(list.sphere_keys().begin(), list.sphere_keys().end()));
 }
@@ -205,28 +215,19 @@ TEST(NeighborListPartial, KeepsEveryPairThatCanTouch) {
     ASSERT_GT(moved.size(), 50u);
     ASSERT_TRUE(list.BuildPartial(store, {}, bp, classes, {"soil"}, moved));
     ASSERT_EQ(list.NeedsRebuild(store, {}), NeighborList::Rebuild::kNone);
-    std::set<std::tuple<int, int, int>> listed;
-    for (const auto& sp : list.sphere_pairs()) listed.insert({sp.sphere_a, sp.sphere_b, sp.image});
-    EXPECT_EQ(listed.size(), list.sphere_pairs().size()) << "duplicate pairs";
+    const auto listed = ListedSpherePairs(list);
     EXPECT_TRUE(std::is_sorted(list.sphere_keys().begin(), list.sphere_keys().end()));
     // Pairs whose gap is less than the skin left to both spheres before they trigger again.
     int needed = 0, missing = 0;
     const auto& ref = list.sphere_reference();
-    for (std::size_t p = 0; p < store.NumSpheres(); ++p) {
-      for (std::size_t q = 0; q < store.NumSpheres(); ++q) {
-        const int A = store.sphere_clump[p], B = store.sphere_clump[q];
-        if (store.id[A] >= store.id[B]) continue;
-        const Vec3 d0 = store.sphere_world[q].centre - store.sphere_world[p].centre;
-        const int image = -static_cast<int>(std::lround(d0.y() / L));
-        const double gap =
-            (d0 + Vec3(0, image * L, 0)).norm() - store.sphere_radius[p] - store.sphere_radius[q];
-        const double left = skin - (store.sphere_world[p].centre - ref[p]).norm() -
-                            (store.sphere_world[q].centre - ref[q]).norm();
-        if (gap >= left) continue;
-        ++needed;
-        if (!listed.count({static_cast<int>(p), static_cast<int>(q), image})) ++missing;
-      }
-    }
+    ForEachSpherePair(store, L, [&](int p, int q, int image, const Vec3& d) {
+      const double gap = d.norm() - store.sphere_radius[p] - store.sphere_radius[q];
+      const double left = skin - (store.sphere_world[p].centre - ref[p]).norm() -
+                          (store.sphere_world[q].centre - ref[q]).norm();
+      if (gap >= left) return;
+      ++needed;
+      if (!listed.count({p, q, image})) ++missing;
+    });
     EXPECT_GT(needed, 500);
     EXPECT_EQ(missing, 0) << "round " << round;
   }
@@ -298,12 +299,6 @@ TEST(NeighborListPartial, PartialBuildsGoOnAndTheNextFullBuildFindsAll) {
   NeighborList list({skin, 0.001});
   PairClassTable classes{1, {0}};
   list.Build(store, {}, bp, classes, {"soil"});
-  const auto list_pairs = [&list] {
-    std::set<std::tuple<int, int, int>> found;
-    for (const auto& sp : list.sphere_pairs()) found.insert({sp.sphere_a, sp.sphere_b, sp.image});
-    EXPECT_EQ(found.size(), list.sphere_pairs().size()) << "duplicate pairs";
-    return found;
-  };
   Rng rng(21);
   for (int round = 0; round < 60; ++round) {
     // A tenth of the clumps wander off by a few millimetres each round (some across the seam).
@@ -315,7 +310,7 @@ TEST(NeighborListPartial, PartialBuildsGoOnAndTheNextFullBuildFindsAll) {
     }
     store.UpdateSphereWorld();
     ASSERT_TRUE(list.BuildPartial(store, {}, bp, classes, {"soil"}, moved)) << "round " << round;
-    const auto found = list_pairs();
+    const auto found = ListedSpherePairs(list);
     // A partial build keeps pairs a full one would drop (they touch no later than the others).
     const auto expected = SpherePairsWithinSkin(store, skin, L);
     for (const auto& pair : expected) {
@@ -323,7 +318,7 @@ TEST(NeighborListPartial, PartialBuildsGoOnAndTheNextFullBuildFindsAll) {
     }
   }
   list.Build(store, {}, bp, classes, {"soil"});
-  EXPECT_EQ(list_pairs(), SpherePairsWithinSkin(store, skin, L));
+  EXPECT_EQ(ListedSpherePairs(list), SpherePairsWithinSkin(store, skin, L));
 }
 
 // The threads share the tree queries of a partial build: with more moved clumps than one
