@@ -16,18 +16,20 @@ namespace seedbed::collision {
 
 namespace {
 
-// Collision groups (bits above Bullet's predefined filters): a ghost meets only real clumps.
+// Collision groups of sweep-and-prune's proxies (bits above Bullet's predefined filters): a
+// ghost meets only real clumps. The tree's traversal filters ghost pairs itself.
 constexpr int kReal = 1 << 8;
 constexpr int kGhost = 1 << 9;
 int MaskOf(int group) { return group == kReal ? (kReal | kGhost) : kReal; }
 
-// A clump in Bullet: a broadphase proxy holding its box (and a ghost proxy one period below
-// while it is near the seam). The proxies' client pointer encodes the clump index and whether
-// it is the ghost: 2 * index + ghost + 1 (never null).
+// A clump in Bullet: a leaf of the tree (btDbvtNode) or a sweep-and-prune proxy
+// (btBroadphaseProxy) holding its box in broadphase coordinates, and a ghost one period below
+// while it is near the seam. The leaf's data (the proxy's client pointer) encodes the clump
+// index and whether it is the ghost: 2 * index + ghost + 1 (never null). The box is read back
+// from Bullet, which holds it exactly as given: no copy is kept here.
 struct Body {
-  btBroadphaseProxy* proxy = nullptr;
-  btBroadphaseProxy* ghost = nullptr;
-  Aabb placed;    // box in broadphase coordinates
+  void* proxy = nullptr;
+  void* ghost = nullptr;
   int image = 0;  // periods subtracted to place it
 };
 
@@ -90,45 +92,57 @@ struct Broadphase::Impl {
   Options options;
   btDefaultCollisionConfiguration configuration{SmallPools()};
   btCollisionDispatcher dispatcher{&configuration};
-  // The dynamic tree keeps no pairs: its pair cache is Bullet's null cache, and the pairs are
-  // visited straight from the tree (FindPairs) or found by box queries (FindPairsOf).
+  // The dynamic tree is Bullet's btDbvt itself, the tree of btDbvtBroadphase without its proxy
+  // objects (143 bytes per clump in the double-precision build) and pair cache: the pairs are
+  // visited straight from the tree (FindPairs) or found by box queries of it (FindPairsOf).
+  bool use_tree = false;
+  btDbvt tree;
+  // Sweep-and-prune, or (with the tree) an empty btDbvtBroadphase on Bullet's null pair cache
+  // that only the collision world of BulletPenetration stands on.
   btNullPairCache null_pairs;
-  btDbvtBroadphase* tree = nullptr;  // the broadphase, when it is the dynamic tree
   std::unique_ptr<btBroadphaseInterface> broadphase;
   std::unique_ptr<btCollisionWorld> world;  // for BulletPenetration only; holds no objects
   int capacity = 0;
   std::vector<Body> clumps;
   int num_ghosts = 0;
 
-  explicit Impl(const Options& o) : options(o) { Create(1024); }
+  explicit Impl(const Options& o) : options(o) {
+    use_tree = options.algorithm == BroadphaseAlgorithm::kDynamicTree;
+    Create(1024);
+  }
 
   ~Impl() { Clear(); }
 
-  // Destroys every proxy (pairs first, in one sweep); the bodies keep their boxes.
+  // Destroys every proxy (sweep-and-prune: the pairs first, in one sweep).
   void Clear() {
+    if (use_tree) {
+      tree.clear();
+      for (Body& body : clumps) body.proxy = body.ghost = nullptr;
+      return;
+    }
     if (!broadphase) return;
     RemoveAll remove_all;
     broadphase->getOverlappingPairCache()->processAllOverlappingPairs(&remove_all, &dispatcher);
     for (Body& body : clumps) {
-      if (body.ghost) broadphase->destroyProxy(body.ghost, &dispatcher), body.ghost = nullptr;
-      if (body.proxy) broadphase->destroyProxy(body.proxy, &dispatcher), body.proxy = nullptr;
+      if (body.ghost) Destroy(body.ghost), body.ghost = nullptr;
+      if (body.proxy) Destroy(body.proxy), body.proxy = nullptr;
     }
   }
 
-  // (Re)creates Bullet's broadphase. Sweep-and-prune preallocates `capacity` handles; when the
-  // clumps and ghosts outgrow it, every proxy moves to a new, larger one.
+  // Creates Bullet's broadphase. Sweep-and-prune preallocates `capacity` handles; when the
+  // clumps and ghosts outgrow it, every proxy moves to a new, larger one (the tree never does).
   void Create(int needed) {
+    std::vector<Aabb> boxes(clumps.size()), ghost_boxes(clumps.size());
     std::vector<std::uint8_t> ghosted(clumps.size());
-    for (std::size_t i = 0; i < clumps.size(); ++i) ghosted[i] = clumps[i].ghost != nullptr;
+    for (std::size_t i = 0; i < clumps.size(); ++i) {
+      boxes[i] = BoxOf(clumps[i].proxy);
+      ghosted[i] = clumps[i].ghost != nullptr;
+      if (ghosted[i]) ghost_boxes[i] = BoxOf(clumps[i].ghost);
+    }
     Clear();
     world.reset();
-    tree = nullptr;
-    if (options.algorithm == BroadphaseAlgorithm::kDynamicTree) {
-      auto dbvt = std::make_unique<btDbvtBroadphase>(&null_pairs);
-      // No pair search when a proxy is created or moved: there is no pair cache to keep.
-      dbvt->m_deferedcollide = true;
-      tree = dbvt.get();
-      broadphase = std::move(dbvt);
+    if (use_tree) {
+      broadphase = std::make_unique<btDbvtBroadphase>(&null_pairs);
       capacity = std::numeric_limits<int>::max();
     } else {
       capacity = std::max(1024, 2 * needed);
@@ -139,55 +153,84 @@ struct Broadphase::Impl {
           ToBt(w.lo - pad), ToBt(w.hi + pad), static_cast<unsigned>(capacity), nullptr, true);
     }
     world = std::make_unique<btCollisionWorld>(&dispatcher, broadphase.get(), &configuration);
-    Vec3 period = Vec3::Zero();
-    if (options.periodic.Enabled()) period[options.periodic.axis] = options.periodic.Length();
     for (std::size_t i = 0; i < clumps.size(); ++i) {
       const int index = static_cast<int>(i);
-      clumps[i].proxy = NewProxy(clumps[i].placed, index, false);
-      if (ghosted[i]) clumps[i].ghost = NewProxy(clumps[i].placed.Shifted(-period), index, true);
+      clumps[i].proxy = NewProxy(boxes[i], index, false);
+      if (ghosted[i]) clumps[i].ghost = NewProxy(ghost_boxes[i], index, true);
     }
   }
 
-  btBroadphaseProxy* NewProxy(const Aabb& box, int index, bool ghost) {
+  void* NewProxy(const Aabb& box, int index, bool ghost) {
+    if (use_tree)
+      return tree.insert(btDbvtVolume::FromMM(ToBt(box.lo), ToBt(box.hi)), Encode(index, ghost));
     const int group = ghost ? kGhost : kReal;
-    return broadphase->createProxy(ToBt(box.lo), ToBt(box.hi), SPHERE_SHAPE_PROXYTYPE,
-                                   Encode(index, ghost), group, MaskOf(group), &dispatcher);
+    btBroadphaseProxy* proxy =
+        broadphase->createProxy(ToBt(box.lo), ToBt(box.hi), SPHERE_SHAPE_PROXYTYPE,
+                                Encode(index, ghost), group, MaskOf(group), &dispatcher);
+    // Sweep-and-prune keeps the box it is given only from the first setAabb on.
+    proxy->m_aabbMin = ToBt(box.lo);
+    proxy->m_aabbMax = ToBt(box.hi);
+    return proxy;
   }
 
-  void Place(btBroadphaseProxy* proxy, const Aabb& box) {
-    if (tree) {
-      // The forced update keeps the tree leaf exactly equal to the box (the plain setAabb keeps
-      // an enlarged leaf when the new box fits inside the old one).
-      tree->setAabbForceUpdate(proxy, ToBt(box.lo), ToBt(box.hi), &dispatcher);
+  void Destroy(void* handle) {
+    if (use_tree) {
+      tree.remove(static_cast<btDbvtNode*>(handle));
     } else {
-      broadphase->setAabb(proxy, ToBt(box.lo), ToBt(box.hi), &dispatcher);
+      broadphase->destroyProxy(static_cast<btBroadphaseProxy*>(handle), &dispatcher);
     }
+  }
+
+  void Place(void* handle, const Aabb& box) {
+    if (use_tree) {
+      // Removed and reinserted with exactly this box, as btDbvtBroadphase's forced update does
+      // (its plain update keeps an enlarged leaf when the new box fits inside the old one).
+      btDbvtVolume volume = btDbvtVolume::FromMM(ToBt(box.lo), ToBt(box.hi));
+      tree.update(static_cast<btDbvtNode*>(handle), volume);
+    } else {
+      broadphase->setAabb(static_cast<btBroadphaseProxy*>(handle), ToBt(box.lo), ToBt(box.hi),
+                          &dispatcher);
+    }
+  }
+
+  const void* ClientOf(const void* handle) const {
+    return use_tree ? static_cast<const btDbvtNode*>(handle)->data
+                    : static_cast<const btBroadphaseProxy*>(handle)->m_clientObject;
+  }
+  void SetClient(void* handle, void* client) {
+    if (use_tree) {
+      static_cast<btDbvtNode*>(handle)->data = client;
+    } else {
+      static_cast<btBroadphaseProxy*>(handle)->m_clientObject = client;
+    }
+  }
+  Aabb BoxOf(const void* handle) const {
+    if (use_tree) {
+      const btDbvtVolume& v = static_cast<const btDbvtNode*>(handle)->volume;
+      return {FromBt(v.Mins()), FromBt(v.Maxs())};
+    }
+    const auto* proxy = static_cast<const btBroadphaseProxy*>(handle);
+    return {FromBt(proxy->m_aabbMin), FromBt(proxy->m_aabbMax)};
   }
 
   // The clump, image and box (broadphase coordinates) a proxy stands for.
-  void Describe(const btBroadphaseProxy* proxy, int& body, int& image, Aabb& box) const {
-    const bool ghost = DecodeGhost(proxy->m_clientObject);
-    body = DecodeIndex(proxy->m_clientObject);
-    const Body& b = clumps[body];
-    image = b.image + (ghost ? 1 : 0);
-    box = b.placed;
-    if (ghost) {
-      const int axis = options.periodic.axis;
-      const double length = options.periodic.Length();
-      box.lo[axis] -= length, box.hi[axis] -= length;
-    }
+  void Describe(const void* handle, int& body, int& image, Aabb& box) const {
+    const void* client = ClientOf(handle);
+    body = DecodeIndex(client);
+    image = clumps[body].image + (DecodeGhost(client) ? 1 : 0);
+    box = BoxOf(handle);
   }
 
   // Hands the pair of two proxies to `visit` unless it is no pair of clumps: a clump with its own
-  // ghost, ghost with ghost (the collision groups), or boxes that do not overlap exactly
-  // (sweep-and-prune's pair cache drops pairs that stopped overlapping only gradually).
-  bool Report(const btBroadphaseProxy* proxy_a, const btBroadphaseProxy* proxy_b,
+  // ghost, ghost with ghost, or boxes that do not overlap exactly (sweep-and-prune's pair cache
+  // drops pairs that stopped overlapping only gradually).
+  bool Report(const void* handle_a, const void* handle_b,
               const std::function<void(const BodyPair&)>& visit) const {
-    if (DecodeGhost(proxy_a->m_clientObject) && DecodeGhost(proxy_b->m_clientObject)) return false;
+    if (DecodeGhost(ClientOf(handle_a)) && DecodeGhost(ClientOf(handle_b))) return false;
     BodyPair p;
     Aabb box_a, box_b;
-    Describe(proxy_a, p.a, p.image_a, box_a);
-    Describe(proxy_b, p.b, p.image_b, box_b);
+    Describe(handle_a, p.a, p.image_a, box_a);
+    Describe(handle_b, p.b, p.image_b, box_b);
     if (p.a == p.b || !box_a.Overlaps(box_b)) return false;
     if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
     visit(p);
@@ -209,7 +252,6 @@ struct Broadphase::Impl {
       box = box.Shifted(-body.image * period);
       need_ghost = box.hi[ax] > per.hi - ghost_margin;
     }
-    body.placed = box;
     Place(body.proxy, box);
     if (need_ghost) {
       if (!body.ghost) {
@@ -221,7 +263,7 @@ struct Broadphase::Impl {
         Place(body.ghost, box.Shifted(-period));
       }
     } else if (body.ghost) {
-      broadphase->destroyProxy(body.ghost, &dispatcher);
+      Destroy(body.ghost);
       body.ghost = nullptr;
       --num_ghosts;
     }
@@ -245,7 +287,7 @@ void Broadphase::SyncBodies(const particles::ParticleStore& store) {
     throw InternalError("Broadphase::SyncBodies: clumps were removed without RemoveClumps");
   }
   if (2 * n + 64 > m.capacity) m.Create(2 * n + 64);
-  // Grown by a quarter at a time, not doubled: a record is 72 bytes per clump.
+  // Grown by a quarter at a time, not doubled.
   if (static_cast<std::size_t>(n) > m.clumps.capacity()) {
     m.clumps.reserve(std::max<std::size_t>(n, m.clumps.capacity() + m.clumps.capacity() / 4));
   }
@@ -253,8 +295,7 @@ void Broadphase::SyncBodies(const particles::ParticleStore& store) {
     // Placed at the clump's bounding sphere until the first FindPairs gives its box.
     const Vec3 r = Vec3::Constant(store.bounding_radius[i]);
     Body body;
-    body.placed = {store.position[i] - r, store.position[i] + r};
-    body.proxy = m.NewProxy(body.placed, i, false);
+    body.proxy = m.NewProxy({store.position[i] - r, store.position[i] + r}, i, false);
     m.clumps.push_back(body);
   }
 }
@@ -267,12 +308,12 @@ void Broadphase::RemoveClumps(std::span<const int> map) {
   for (std::size_t i = 0; i < map.size(); ++i) {
     Body& body = m.clumps[i];
     if (map[i] < 0) {
-      if (body.ghost) m.broadphase->destroyProxy(body.ghost, &m.dispatcher), --m.num_ghosts;
-      m.broadphase->destroyProxy(body.proxy, &m.dispatcher);
+      if (body.ghost) m.Destroy(body.ghost), --m.num_ghosts;
+      m.Destroy(body.proxy);
       continue;
     }
-    body.proxy->m_clientObject = Encode(map[i], false);
-    if (body.ghost) body.ghost->m_clientObject = Encode(map[i], true);
+    m.SetClient(body.proxy, Encode(map[i], false));
+    if (body.ghost) m.SetClient(body.ghost, Encode(map[i], true));
     kept.push_back(body);
   }
   m.clumps = std::move(kept);
@@ -287,26 +328,21 @@ std::size_t Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const i
   }
   for (int i : changed) m.Update(i, boxes[i], ghost_margin);
   std::size_t found = 0;
-  if (m.tree) {
-    // Every pair of overlapping leaves, from Bullet's tree traversal (each pair once), within
-    // each of the tree's two sets and between them. The tree is tidied a little first, as its
-    // own pair update would do.
+  if (m.use_tree) {
+    // Every pair of overlapping leaves, from Bullet's tree traversal (each pair once). The tree
+    // is tidied a little first, as btDbvtBroadphase's pair update would do.
     struct Visitor : btDbvt::ICollide {
       const Impl* m = nullptr;
       const std::function<void(const BodyPair&)>* visit = nullptr;
       std::size_t found = 0;
       void Process(const btDbvtNode* a, const btDbvtNode* b) override {
-        found += m->Report(static_cast<const btBroadphaseProxy*>(a->data),
-                           static_cast<const btBroadphaseProxy*>(b->data), *visit);
+        found += m->Report(a, b, *visit);
       }
     } visitor;
     visitor.m = &m;
     visitor.visit = &visit;
-    btDbvt* sets = m.tree->m_sets;
-    sets[0].optimizeIncremental(1);
-    sets[0].collideTTpersistentStack(sets[0].m_root, sets[0].m_root, visitor);
-    sets[1].collideTTpersistentStack(sets[1].m_root, sets[1].m_root, visitor);
-    sets[0].collideTTpersistentStack(sets[0].m_root, sets[1].m_root, visitor);
+    m.tree.optimizeIncremental(1);
+    m.tree.collideTTpersistentStack(m.tree.m_root, m.tree.m_root, visitor);
     return visitor.found;
   }
   m.broadphase->calculateOverlappingPairs(&m.dispatcher);
@@ -331,15 +367,12 @@ std::size_t Broadphase::FindPairsOf(std::span<const Aabb> boxes, std::span<const
     throw InternalError("Broadphase::FindPairsOf: clump count differs from SyncBodies");
   }
   for (int i : changed) m.Update(i, boxes[i], ghost_margin);
-  // The queries only read the tree (Bullet's box query keeps its stack locally), so the threads
+  // The queries only read the tree (btDbvt::collideTV keeps its stack locally), so the threads
   // share them, each a contiguous block of the moved clumps; the pairs are visited in that
   // order afterwards, the order of one thread.
-  struct Collect : btBroadphaseAabbCallback {
-    std::vector<const btBroadphaseProxy*> hits;
-    bool process(const btBroadphaseProxy* proxy) override {
-      hits.push_back(proxy);
-      return true;
-    }
+  struct Collect : btDbvt::ICollide {
+    std::vector<const btDbvtNode*> hits;
+    void Process(const btDbvtNode* leaf) override { hits.push_back(leaf); }
   };
   const int n = static_cast<int>(moved.size());
   std::vector<std::vector<BodyPair>> blocks;
@@ -355,22 +388,23 @@ std::size_t Broadphase::FindPairsOf(std::span<const Aabb> boxes, std::span<const
     for (int k = lo; k < hi; ++k) {
       const int i = moved[k];
       const Body& body = m.clumps[i];
-      for (const btBroadphaseProxy* own : {body.proxy, body.ghost}) {
+      for (const void* own : {body.proxy, body.ghost}) {
         if (!own) continue;
         const bool own_ghost = own == body.ghost;
         int self, image_a;
         Aabb box_a;
         m.Describe(own, self, image_a, box_a);
         collect.hits.clear();
-        m.broadphase->aabbTest(ToBt(box_a.lo), ToBt(box_a.hi), collect);
-        for (const btBroadphaseProxy* other : collect.hits) {
+        m.tree.collideTV(m.tree.m_root, btDbvtVolume::FromMM(ToBt(box_a.lo), ToBt(box_a.hi)),
+                         collect);
+        for (const btDbvtNode* other : collect.hits) {
           BodyPair p;
           Aabb box_b;
           m.Describe(other, p.b, p.image_b, box_b);
           const int j = p.b;
           // The clump itself, ghost against ghost (FindPairs' collision groups), and the pairs
           // of two moved clumps from the second of them are left out.
-          if (j == i || (own_ghost && DecodeGhost(other->m_clientObject))) continue;
+          if (j == i || (own_ghost && DecodeGhost(other->data))) continue;
           if (is_moved[j] && j < i) continue;
           if (!box_a.Overlaps(box_b)) continue;
           p.a = i, p.image_a = image_a;

@@ -1,9 +1,11 @@
 // The broadphase: Bullet finds the pairs of clumps whose proxy boxes overlap.
 //
-// Every clump is a proxy in Bullet's broadphase (dynamic AABB tree or 32-bit sweep-and-prune,
-// chosen in the options). The tree keeps no pairs (its pair cache is Bullet's null cache): they
-// are visited from a traversal of the tree, and box queries of it give the pairs of a few
-// clumps; sweep-and-prune keeps its overlapping pairs in its own cache. Only the boxes are
+// Every clump is a proxy in Bullet's broadphase: a leaf of Bullet's dynamic AABB tree (btDbvt,
+// the tree of btDbvtBroadphase, used directly: no proxy object and no pair cache stand behind a
+// leaf) or a handle of its 32-bit sweep-and-prune, chosen in the options. The tree's pairs are
+// visited from a traversal of it, and box queries of it give the pairs of a few clumps;
+// sweep-and-prune keeps its overlapping pairs in its own cache. The boxes are held by Bullet
+// only (read back from the leaves and handles). Only the boxes are
 // used, so no btCollisionObject or shape stands behind a proxy (they would cost 780 bytes per
 // sphere); BulletPenetration makes collision objects with the clump's compound shape of spheres
 // for its one test. Bullet's narrowphase, manifolds and impulse solver never run in a step.
@@ -16,8 +18,8 @@
 // Periodic boundary: along one axis of period L, clumps are placed by their wrapped position and
 // every clump whose box reaches within `ghost_margin` of the upper boundary gets a ghost copy one
 // period below. A pair between a ghost and a clump is a pair across the seam; ghost-ghost pairs
-// are filtered out by Bullet's collision groups. Each pair carries the periodic image of both
-// clumps, so callers work with unwrapped positions throughout.
+// are left out (by Bullet's collision groups in sweep-and-prune). Each pair carries the periodic
+// image of both clumps, so callers work with unwrapped positions throughout.
 #pragma once
 
 #include <cstdint>
