@@ -84,31 +84,39 @@ void SortByKey(std::vector<Pair>& pairs, std::vector<PairKey>& keys,
 
 // Replaces `pairs` and `keys` (sorted by key) by the pairs for which keep(k) holds merged with
 // `fresh` (sorted, no key of a kept pair among them): the sorted list a full sort would give.
+// In place, so the list is never held twice: the kept pairs are moved to the front (keep(k) is
+// asked before entry k is overwritten), and the merge fills the result from the back.
 template <class Pair, class Keep>
 void MergeKept(std::vector<Pair>& pairs, std::vector<PairKey>& keys, const Keep& keep,
                const std::vector<Pair>& fresh, const std::vector<PairKey>& fresh_keys) {
   const std::size_t na = pairs.size(), nb = fresh.size();
   std::size_t kept = 0;
-  for (std::size_t k = 0; k < na; ++k) kept += keep(k) ? 1 : 0;
-  // Room for the merged list only, not also for the pairs it drops.
-  std::vector<Pair> merged;
-  std::vector<PairKey> merged_keys;
-  merged.reserve(kept + nb);
-  merged_keys.reserve(kept + nb);
-  std::size_t a = 0, b = 0;
-  while (true) {
-    while (a < na && !keep(a)) ++a;
-    if (a == na && b == nb) break;
-    if (b == nb || (a < na && keys[a] < fresh_keys[b])) {
-      merged.push_back(pairs[a]);
-      merged_keys.push_back(keys[a++]);
+  for (std::size_t k = 0; k < na; ++k) {
+    if (!keep(k)) continue;
+    pairs[kept] = pairs[k];
+    keys[kept++] = keys[k];
+  }
+  const std::size_t n = kept + nb;
+  if (n > pairs.capacity()) {
+    // Grown by an eighth beyond what is needed, not doubled.
+    pairs.reserve(n + n / 8);
+    keys.reserve(n + n / 8);
+  }
+  pairs.resize(n);
+  keys.resize(n);
+  std::size_t a = kept, b = nb, out = n;
+  while (b > 0) {
+    --out;
+    if (a > 0 && fresh_keys[b - 1] < keys[a - 1]) {
+      --a;
+      pairs[out] = pairs[a];
+      keys[out] = keys[a];
     } else {
-      merged.push_back(fresh[b]);
-      merged_keys.push_back(fresh_keys[b++]);
+      --b;
+      pairs[out] = fresh[b];
+      keys[out] = fresh_keys[b];
     }
   }
-  pairs.swap(merged);
-  keys.swap(merged_keys);
 }
 
 [[noreturn]] void MissingLaw(const std::vector<std::string>& names, int m1, int m2) {
