@@ -228,7 +228,7 @@ void NeighborList::AddSpherePairs(const particles::ParticleStore& store,
       keys.push_back({static_cast<std::uint32_t>(cls),
                       SphereKey(store.id[A], store.sphere_local[p]),
                       SphereKey(store.id[B], store.sphere_local[q])});
-      pairs.push_back({p, q, A, B, image});
+      pairs.push_back({p, q, image});
     }
   }
 }
@@ -287,7 +287,8 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
   MergeKept(
       sphere_pairs_, sphere_keys_,
       [&](std::size_t k) {
-        return !is_moved[sphere_pairs_[k].clump_a] && !is_moved[sphere_pairs_[k].clump_b];
+        return !is_moved[store.sphere_clump[sphere_pairs_[k].sphere_a]] &&
+               !is_moved[store.sphere_clump[sphere_pairs_[k].sphere_b]];
       },
       fresh, fresh_keys);
   MakeRanges(sphere_keys_, sphere_ranges_);

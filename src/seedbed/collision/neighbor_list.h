@@ -33,13 +33,13 @@
 
 namespace seedbed::collision {
 
+// 12 bytes: the clumps are the spheres' (ParticleStore::sphere_clump), looked up when needed.
 struct SpherePair {
   std::int32_t sphere_a;
   std::int32_t sphere_b;
-  std::int32_t clump_a;
-  std::int32_t clump_b;
   std::int32_t image;  // periods added to b
 };
+static_assert(sizeof(SpherePair) == 12);
 
 struct GeometryPair {
   std::int32_t sphere;

@@ -43,10 +43,11 @@ std::vector<Task> MakeTasks(const std::vector<collision::ClassRange>& ranges) {
 constexpr int kPrefetch = 8;
 
 inline void Prefetch(const particles::ParticleStore& store, const collision::SpherePair& p) {
+  const std::int32_t clump_b = store.sphere_clump[p.sphere_b];
   __builtin_prefetch(&store.sphere_world[p.sphere_b]);
-  __builtin_prefetch(&store.velocity[p.clump_b]);
-  __builtin_prefetch(&store.angular_velocity[p.clump_b]);
-  __builtin_prefetch(&store.position[p.clump_b]);
+  __builtin_prefetch(&store.velocity[clump_b]);
+  __builtin_prefetch(&store.angular_velocity[clump_b]);
+  __builtin_prefetch(&store.position[clump_b]);
 }
 
 // The contact of sphere pair p as a model sees it, and the lever arms of both clumps; false when
@@ -62,7 +63,7 @@ inline bool SphereContact(const particles::ParticleStore& store, const collision
   const double rsum = sa.radius + sb.radius;
   if (dist2 >= rsum * rsum) return false;
   const double dist = std::sqrt(dist2);
-  const int A = p.clump_a, B = p.clump_b;
+  const int A = store.sphere_clump[p.sphere_a], B = store.sphere_clump[p.sphere_b];
   const double mass_a = store.mass[A], mass_b = store.mass[B];
   const double msum = mass_a + mass_b;
   // 1/dist, 1/rsum and 1/msum from one division (coincident centres: dist taken as 1, n = z).

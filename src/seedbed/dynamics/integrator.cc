@@ -42,12 +42,12 @@ void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
     const std::size_t n = static_cast<std::size_t>(run[1]);
     std::size_t k = static_cast<std::size_t>(run[0]);
     while (k < n) {
-      const std::int32_t a = pairs[k].clump_a;
+      const std::int32_t a = store.sphere_clump[pairs[k].sphere_a];
       const bool own_a = block.Has(a);
       Vec3 f = own_a ? store.force[a] : Vec3::Zero();
       Vec3 t = own_a ? store.torque[a] : Vec3::Zero();
       double r = own_a ? store.rolling[a] : 0;
-      for (; k < n && pairs[k].clump_a == a; ++k) {
+      for (; k < n && store.sphere_clump[pairs[k].sphere_a] == a; ++k) {
         // A pair without a result (not touching) adds nothing.
         const contact::PairResult* res = sphere_forces.Of(k);
         if (!res) continue;
@@ -56,7 +56,7 @@ void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
           t += res->torque_a;
           r += res->rolling_a;
         }
-        const std::int32_t b = pairs[k].clump_b;
+        const std::int32_t b = store.sphere_clump[pairs[k].sphere_b];
         if (block.Has(b)) {
           store.force[b] += res->force;
           store.torque[b] += res->torque_b;
@@ -227,7 +227,10 @@ AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
       if (stale) {
         const ClumpBlock block(lo, hi);
         for (std::size_t k = 0; k < pairs.size(); ++k) {
-          if (!block.Has(pairs[k].clump_a) && !block.Has(pairs[k].clump_b)) continue;
+          if (!block.Has(store.sphere_clump[pairs[k].sphere_a]) &&
+              !block.Has(store.sphere_clump[pairs[k].sphere_b])) {
+            continue;
+          }
           const auto kk = static_cast<std::int32_t>(k);
           if (!mine.empty() && mine.back()[1] == kk) {
             ++mine.back()[1];

@@ -300,7 +300,8 @@ std::vector<char> World::SupportedClumps() const {
   const auto& pairs = list_.sphere_pairs();
   if (sphere_forces_.size() == pairs.size()) {
     for (std::size_t k = 0; k < pairs.size(); ++k) {
-      const int a = pairs[k].clump_a, b = pairs[k].clump_b;
+      const int a = store_.sphere_clump[pairs[k].sphere_a];
+      const int b = store_.sphere_clump[pairs[k].sphere_b];
       const contact::PairResult* res = sphere_forces_.Of(k);
       if (!res || res->force.squaredNorm() == 0 || carried[a] || carried[b]) continue;
       const int ra = find(a), rb = find(b);

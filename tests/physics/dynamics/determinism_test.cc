@@ -135,7 +135,7 @@ TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
 
   // One clump lifted far above the bed: the same list, and its pairs have no result any more.
   particles::ParticleStore lifted = s;
-  const int c = pairs[forces[0].slot.size() / 2].clump_a;
+  const int c = s.sphere_clump[pairs[forces[0].slot.size() / 2].sphere_a];
   lifted.position[c].z() += 1.0;
   lifted.UpdateSphereWorld();
   contact::HistoryStore sh = w.sphere_history(), gh = w.geometry_history();
@@ -144,7 +144,7 @@ TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
   pass.Run(lifted, w.geometries(), w.neighbor_list(), w.dt(), sh, gh, forces[0], geometry);
   int checked = 0;
   for (std::size_t k = 0; k < pairs.size(); ++k) {
-    if (pairs[k].clump_a != c && pairs[k].clump_b != c) continue;
+    if (s.sphere_clump[pairs[k].sphere_a] != c && s.sphere_clump[pairs[k].sphere_b] != c) continue;
     EXPECT_EQ(forces[0].Of(k), nullptr) << "pair " << k << " of the lifted clump";
     EXPECT_FALSE(sh.Active(k));
     ++checked;

@@ -346,7 +346,8 @@ TEST(NeighborListPartial, PartialBuildIsTheSameOnOneAndTwoThreads) {
     ASSERT_TRUE(list.BuildPartial(store, {}, bp, classes, {"soil"}, moved));
     std::vector<std::tuple<int, int, int, int, int>> pairs;
     for (const auto& p : list.sphere_pairs())
-      pairs.push_back({p.sphere_a, p.sphere_b, p.clump_a, p.clump_b, p.image});
+      pairs.push_back({p.sphere_a, p.sphere_b, store.sphere_clump[p.sphere_a],
+                       store.sphere_clump[p.sphere_b], p.image});
     lists.push_back(pairs);
   }
   omp_set_num_threads(omp_get_num_procs());
