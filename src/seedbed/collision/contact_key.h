@@ -7,7 +7,10 @@
 #pragma once
 
 #include <compare>
+#include <cstddef>
 #include <cstdint>
+#include <span>
+#include <vector>
 
 namespace seedbed::collision {
 
@@ -46,5 +49,36 @@ class PairKey {
   std::uint64_t b_ = 0;
 };
 static_assert(sizeof(PairKey) == 16);
+
+// The keys of a list, by index: stored ones, or computed from the pairs on demand (the sphere
+// pairs' keys are not stored: 16 bytes per pair). Holds pointers only; what it was made from
+// must outlive it.
+class KeyView {
+ public:
+  using Fn = PairKey (*)(const void* a, const void* b, std::size_t i);
+  KeyView(std::span<const PairKey> keys)  // NOLINT: implicit, like a span
+      : size_(keys.size()), a_(keys.data()), fn_(&Stored) {}
+  KeyView(const std::vector<PairKey>& keys)  // NOLINT
+      : KeyView(std::span<const PairKey>(keys)) {}
+  KeyView(std::size_t size, const void* a, const void* b, Fn fn)
+      : size_(size), a_(a), b_(b), fn_(fn) {}
+
+  std::size_t size() const { return size_; }
+  PairKey operator[](std::size_t i) const { return fn_(a_, b_, i); }
+  std::vector<PairKey> ToVector() const {
+    std::vector<PairKey> out(size_);
+    for (std::size_t i = 0; i < size_; ++i) out[i] = (*this)[i];
+    return out;
+  }
+
+ private:
+  static PairKey Stored(const void* a, const void*, std::size_t i) {
+    return static_cast<const PairKey*>(a)[i];
+  }
+  std::size_t size_;
+  const void* a_;
+  const void* b_ = nullptr;
+  Fn fn_;
+};
 
 }  // namespace seedbed::collision

@@ -35,11 +35,13 @@ Aabb GeometryBox(const geometry::Geometry& g) {
   return box;
 }
 
-// The runs of one interaction class in keys sorted by PairKey.
-void MakeRanges(const std::vector<PairKey>& keys, std::vector<ClassRange>& ranges) {
+// The runs of one interaction class in a list sorted by PairKey, of n entries whose classes
+// class_of(i) gives.
+template <class ClassOf>
+void MakeRanges(std::size_t n, const ClassOf& class_of, std::vector<ClassRange>& ranges) {
   ranges.clear();
-  for (std::size_t i = 0; i < keys.size(); ++i) {
-    const auto cls = keys[i].pair_class();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t cls = class_of(i);
     if (ranges.empty() || ranges.back().pair_class != cls) {
       ranges.push_back({cls, static_cast<std::int32_t>(i), static_cast<std::int32_t>(i)});
     }
@@ -60,61 +62,65 @@ Aabb ClumpBox(const particles::ParticleStore& store, int i, double half) {
 
 // Sorts `pairs` and `keys` (built side by side) by key and records the class ranges. Sorted
 // through a permutation, so the extra memory is 4 bytes per pair plus one copy of the larger
-// array, instead of a keyed copy of both.
+// array, instead of a keyed copy of both. Without `keep_keys` the keys are freed, unsorted.
 template <class Pair>
 void SortByKey(std::vector<Pair>& pairs, std::vector<PairKey>& keys,
-               std::vector<ClassRange>& ranges) {
+               std::vector<ClassRange>& ranges, bool keep_keys = true) {
   const std::size_t n = keys.size();
   std::vector<std::uint32_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
   std::sort(order.begin(), order.end(),
             [&](std::uint32_t x, std::uint32_t y) { return keys[x] < keys[y]; });
-  {
+  MakeRanges(
+      n, [&](std::size_t i) { return keys[order[i]].pair_class(); }, ranges);
+  if (keep_keys) {
     std::vector<PairKey> sorted(n);
     for (std::size_t i = 0; i < n; ++i) sorted[i] = keys[order[i]];
     keys.swap(sorted);
+  } else {
+    std::vector<PairKey>().swap(keys);
   }
-  {
-    std::vector<Pair> sorted(n);
-    for (std::size_t i = 0; i < n; ++i) sorted[i] = pairs[order[i]];
-    pairs.swap(sorted);
-  }
-  MakeRanges(keys, ranges);
+  std::vector<Pair> sorted(n);
+  for (std::size_t i = 0; i < n; ++i) sorted[i] = pairs[order[i]];
+  pairs.swap(sorted);
 }
 
 // Replaces `pairs` and `keys` (sorted by key) by the pairs for which keep(k) holds merged with
 // `fresh` (sorted, no key of a kept pair among them): the sorted list a full sort would give.
 // In place, so the list is never held twice: the kept pairs are moved to the front (keep(k) is
-// asked before entry k is overwritten), and the merge fills the result from the back.
-template <class Pair, class Keep>
-void MergeKept(std::vector<Pair>& pairs, std::vector<PairKey>& keys, const Keep& keep,
-               const std::vector<Pair>& fresh, const std::vector<PairKey>& fresh_keys) {
+// asked before entry k is overwritten), and the merge fills the result from the back. `keys`
+// are the stored keys of `pairs`, or null when key_of(pair) computes them.
+template <class Pair, class Keep, class KeyOf>
+void MergeKept(std::vector<Pair>& pairs, std::vector<PairKey>* keys, const Keep& keep,
+               const KeyOf& key_of, const std::vector<Pair>& fresh,
+               const std::vector<PairKey>& fresh_keys) {
   const std::size_t na = pairs.size(), nb = fresh.size();
   std::size_t kept = 0;
   for (std::size_t k = 0; k < na; ++k) {
     if (!keep(k)) continue;
     pairs[kept] = pairs[k];
-    keys[kept++] = keys[k];
+    if (keys) (*keys)[kept] = (*keys)[k];
+    ++kept;
   }
   const std::size_t n = kept + nb;
   if (n > pairs.capacity()) {
     // Grown by an eighth beyond what is needed, not doubled.
     pairs.reserve(n + n / 8);
-    keys.reserve(n + n / 8);
+    if (keys) keys->reserve(n + n / 8);
   }
   pairs.resize(n);
-  keys.resize(n);
+  if (keys) keys->resize(n);
   std::size_t a = kept, b = nb, out = n;
   while (b > 0) {
     --out;
-    if (a > 0 && fresh_keys[b - 1] < keys[a - 1]) {
+    if (a > 0 && fresh_keys[b - 1] < (keys ? (*keys)[a - 1] : key_of(pairs[a - 1]))) {
       --a;
       pairs[out] = pairs[a];
-      keys[out] = keys[a];
+      if (keys) (*keys)[out] = (*keys)[a];
     } else {
       --b;
       pairs[out] = fresh[b];
-      keys[out] = fresh_keys[b];
+      if (keys) (*keys)[out] = fresh_keys[b];
     }
   }
 }
@@ -125,6 +131,29 @@ void MergeKept(std::vector<Pair>& pairs, std::vector<PairKey>& keys, const Keep&
 }
 
 }  // namespace
+
+PairKey NeighborList::KeyOf(const particles::ParticleStore& store, std::uint32_t pair_class,
+                            const SpherePair& p) {
+  return {pair_class,
+          SphereKey(store.id[store.sphere_clump[p.sphere_a]], store.sphere_local[p.sphere_a]),
+          SphereKey(store.id[store.sphere_clump[p.sphere_b]], store.sphere_local[p.sphere_b])};
+}
+
+PairKey NeighborList::SphereKeyOf(const particles::ParticleStore& store, std::size_t k) const {
+  const auto i = static_cast<std::int32_t>(k);
+  std::uint32_t cls = 0;
+  for (const ClassRange& r : sphere_ranges_) {
+    if (i >= r.begin && i < r.end) cls = r.pair_class;
+  }
+  return KeyOf(store, cls, sphere_pairs_[k]);
+}
+
+KeyView NeighborList::SphereKeys(const particles::ParticleStore& store) const {
+  return {sphere_pairs_.size(), this, &store, [](const void* list, const void* s, std::size_t k) {
+            return static_cast<const NeighborList*>(list)->SphereKeyOf(
+                *static_cast<const particles::ParticleStore*>(s), k);
+          }};
+}
 
 void NeighborList::RemoveClumps(std::span<const int> map) {
   std::vector<Aabb> kept;
@@ -191,15 +220,16 @@ void NeighborList::Build(const particles::ParticleStore& store,
   // Room for a few more pairs than last time: growing by doubling would hold three times the
   // list for a moment.
   const std::size_t room = sphere_pairs_.size() + sphere_pairs_.size() / 8 + 1024;
+  // The keys are needed for the sort only.
+  std::vector<PairKey> keys;
   sphere_pairs_.clear();
-  sphere_keys_.clear();
   sphere_pairs_.reserve(room);
-  sphere_keys_.reserve(room);
+  keys.reserve(room);
   num_body_pairs_ =
       broadphase.FindPairs(proxy_boxes_, changed, ghost_margin_, [&](const BodyPair& bp) {
-        AddSpherePairs(store, classes, material_names, bp, sphere_pairs_, sphere_keys_);
+        AddSpherePairs(store, classes, material_names, bp, sphere_pairs_, keys);
       });
-  SortByKey(sphere_pairs_, sphere_keys_, sphere_ranges_);
+  SortByKey(sphere_pairs_, keys, sphere_ranges_, /*keep_keys=*/false);
   ++num_builds_;
   geometry_reference_.clear();  // every clump has new boxes: scan every geometry
   UpdateGeometryPairs(store, geometries, classes, material_names, {}, nullptr);
@@ -225,10 +255,8 @@ void NeighborList::AddSpherePairs(const particles::ParticleStore& store,
     for (int q = store.first_sphere[B]; q < store.first_sphere[B + 1]; ++q) {
       const double reach = rp + store.sphere_radius[q] + skin;
       if ((sphere_reference_[q] + shift - cp).squaredNorm() >= reach * reach) continue;
-      keys.push_back({static_cast<std::uint32_t>(cls),
-                      SphereKey(store.id[A], store.sphere_local[p]),
-                      SphereKey(store.id[B], store.sphere_local[q])});
       pairs.push_back({p, q, image});
+      keys.push_back(KeyOf(store, static_cast<std::uint32_t>(cls), pairs.back()));
     }
   }
 }
@@ -284,14 +312,20 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
                          });
   std::vector<ClassRange> unused;
   SortByKey(fresh, fresh_keys, unused);
+  auto class_of = [&](const SpherePair& p) {
+    return static_cast<std::uint32_t>(classes.Of(store.material[store.sphere_clump[p.sphere_a]],
+                                                 store.material[store.sphere_clump[p.sphere_b]]));
+  };
   MergeKept(
-      sphere_pairs_, sphere_keys_,
+      sphere_pairs_, nullptr,
       [&](std::size_t k) {
         return !is_moved[store.sphere_clump[sphere_pairs_[k].sphere_a]] &&
                !is_moved[store.sphere_clump[sphere_pairs_[k].sphere_b]];
       },
-      fresh, fresh_keys);
-  MakeRanges(sphere_keys_, sphere_ranges_);
+      [&](const SpherePair& p) { return KeyOf(store, class_of(p), p); }, fresh, fresh_keys);
+  MakeRanges(
+      sphere_pairs_.size(), [&](std::size_t k) { return class_of(sphere_pairs_[k]); },
+      sphere_ranges_);
   ++num_builds_;
   ++num_partial_builds_;
   UpdateGeometryPairs(store, geometries, classes, material_names, moved, is_moved.data());
@@ -366,17 +400,19 @@ void NeighborList::UpdateGeometryPairs(const particles::ParticleStore& store,
   SortByKey(fresh, fresh_keys, unused);
   if (incremental) {
     MergeKept(
-        geometry_pairs_, geometry_keys_,
+        geometry_pairs_, &geometry_keys_,
         [&](std::size_t k) {
           const GeometryPair& p = geometry_pairs_[k];
           return !redo[p.geometry] && (is_moved == nullptr || !is_moved[p.clump]);
         },
-        fresh, fresh_keys);
+        [](const GeometryPair&) { return PairKey(); }, fresh, fresh_keys);
   } else {
     geometry_pairs_.swap(fresh);
     geometry_keys_.swap(fresh_keys);
   }
-  MakeRanges(geometry_keys_, geometry_ranges_);
+  MakeRanges(
+      geometry_keys_.size(), [&](std::size_t k) { return geometry_keys_[k].pair_class(); },
+      geometry_ranges_);
   geometry_reference_.resize(geometries.size());
   for (std::size_t g = 0; g < geometries.size(); ++g)
     geometry_reference_[g] = geometries[g].position;

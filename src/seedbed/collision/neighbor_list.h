@@ -105,7 +105,12 @@ class NeighborList {
   void RemoveClumps(std::span<const int> map);
 
   const std::vector<SpherePair>& sphere_pairs() const { return sphere_pairs_; }
-  const std::vector<PairKey>& sphere_keys() const { return sphere_keys_; }
+  // The sphere pairs' keys are not stored (16 bytes per pair): they are computed from the
+  // pairs, the spheres' clump ids and the class ranges, for `store` as the list was built for.
+  PairKey SphereKeyOf(const particles::ParticleStore& store, std::size_t k) const;
+  KeyView SphereKeys(const particles::ParticleStore& store) const;
+  static PairKey KeyOf(const particles::ParticleStore& store, std::uint32_t pair_class,
+                       const SpherePair& p);
   const std::vector<ClassRange>& sphere_ranges() const { return sphere_ranges_; }
   const std::vector<GeometryPair>& geometry_pairs() const { return geometry_pairs_; }
   const std::vector<PairKey>& geometry_keys() const { return geometry_keys_; }
@@ -141,7 +146,6 @@ class NeighborList {
   std::vector<Aabb> proxy_boxes_;   // what the broadphase holds
   double ghost_margin_ = 0;
   std::vector<SpherePair> sphere_pairs_;
-  std::vector<PairKey> sphere_keys_;
   std::vector<ClassRange> sphere_ranges_;
   std::vector<GeometryPair> geometry_pairs_;
   std::vector<PairKey> geometry_keys_;

@@ -273,7 +273,10 @@ double ForcePass::StoredEnergy(const particles::ParticleStore& store,
     if (!states.empty()) sum += models_[cls]->StoredEnergy(states);
     states.clear();
   };
+  // A history set aside (clumps were removed since the list was built) mirrors no list.
+  const bool sphere_mirrors = sphere_history.size() == list.sphere_pairs().size();
   for (const auto& r : list.sphere_ranges()) {
+    if (!sphere_mirrors) break;
     for (std::int32_t k = r.begin; k < r.end; ++k) {
       if (!sphere_history.Active(k)) continue;
       ContactState s;

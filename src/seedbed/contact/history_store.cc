@@ -20,7 +20,7 @@ namespace {
 constexpr std::size_t kChunk = 8192;
 }  // namespace
 
-void HistoryStore::Detach(std::span<const collision::PairKey> keys) {
+void HistoryStore::Detach(const collision::KeyView& keys) {
   if (size_ == 0) return;
   if (keys.size() != size_) {
     throw InternalError("HistoryStore::Detach: the keys are not those of the store");
@@ -81,7 +81,7 @@ void HistoryStore::Detach(std::span<const collision::PairKey> keys) {
   pending_ = std::move(merged);
 }
 
-void HistoryStore::Remap(std::span<const collision::PairKey> keys) {
+void HistoryStore::Remap(const collision::KeyView& keys) {
   if (size_ != 0) throw InternalError("HistoryStore::Remap: Detach first");
   const std::size_t n = keys.size();
   const std::size_t stride = static_cast<std::size_t>(stride_);
@@ -99,9 +99,10 @@ void HistoryStore::Remap(std::span<const collision::PairKey> keys) {
     std::size_t i =
         static_cast<std::size_t>(std::lower_bound(old.begin(), old.end(), keys[lo]) - old.begin());
     for (std::size_t j = lo; j < hi; ++j) {
-      while (i < old.size() && old[i] < keys[j]) ++i;
+      const collision::PairKey key = keys[j];
+      while (i < old.size() && old[i] < key) ++i;
       double* to = values_.data() + j * stride;
-      if (i < old.size() && old[i] == keys[j]) {
+      if (i < old.size() && old[i] == key) {
         std::copy_n(pending_.values.data() + i * stride, stride, to);
         active_[j] = 1;
       } else {
@@ -123,7 +124,7 @@ std::size_t HistoryStore::NumActive() const {
   return static_cast<std::size_t>(std::count(active_.begin(), active_.end(), 1));
 }
 
-HistoryStore::Entries HistoryStore::ActiveEntries(std::span<const collision::PairKey> keys) const {
+HistoryStore::Entries HistoryStore::ActiveEntries(const collision::KeyView& keys) const {
   if (size_ == 0) return pending_;
   if (keys.size() != size_) {
     throw InternalError("HistoryStore::ActiveEntries: the keys are not those of the store");

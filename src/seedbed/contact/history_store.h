@@ -1,7 +1,8 @@
 // Per-contact history in one flat buffer (DESIGN decision 4), keyed by the sphere-pair key.
 //
-// The store mirrors a sorted key list (the neighbour list's) without a copy of it: entry i
-// belongs to keys[i] and has `stride` doubles plus an "active" flag. Before the list is rebuilt,
+// The store mirrors a sorted key list (the neighbour list's, through a KeyView: the sphere
+// pairs' keys are computed from the pairs, not stored) without a copy of it: entry i belongs to
+// keys[i] and has `stride` doubles plus an "active" flag. Before the list is rebuilt,
 // Detach(keys) sets the active entries aside with their keys (a third of the entries of a
 // settled bed) and frees the rest; after it, Remap(new keys) places them by a merge of the two
 // sorted lists, so the history of a contact survives neighbour-list rebuilds; entries of new
@@ -55,11 +56,11 @@ class HistoryStore {
   // size()), with any restored entries (which win over an entry of the same key), and frees the
   // buffers: size() becomes 0 until the next Remap. Nothing to do when the store is already
   // empty (restored entries stay set aside).
-  void Detach(std::span<const collision::PairKey> keys);
+  void Detach(const collision::KeyView& keys);
   // Mirrors `keys` (strictly increasing) from an empty store: the entries set aside go to their
   // keys; those whose key is absent from `keys` are dropped (they were separated by more than
   // the skin, so they cannot be touching).
-  void Remap(std::span<const collision::PairKey> keys);
+  void Remap(const collision::KeyView& keys);
 
   double* Slots(std::size_t i) { return values_.data() + i * stride_; }
   const double* Slots(std::size_t i) const { return values_.data() + i * stride_; }
@@ -74,7 +75,7 @@ class HistoryStore {
     std::vector<double> values;  // keys.size() * stride
   };
   // The active entries (`keys` as for Detach), and those set aside and not yet placed.
-  Entries ActiveEntries(std::span<const collision::PairKey> keys) const;
+  Entries ActiveEntries(const collision::KeyView& keys) const;
   // Entries to place at the next Remap (after loading a checkpoint); until then the store keeps
   // mirroring its list. Throws seedbed::Error if the value count does not match keys x stride or
   // the keys are not sorted.

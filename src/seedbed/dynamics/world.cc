@@ -66,6 +66,9 @@ int World::AddClump(const particles::ClumpSpec& spec) {
 }
 
 void World::RemoveClumps(const std::function<bool(int)>& remove) {
+  // The sphere keys are computed from the spheres the list was built with: the history sets its
+  // entries aside while they still are those.
+  sphere_history_.Detach(list_.SphereKeys(store_));
   std::vector<int> map = store_.RemoveIf(remove);
   broadphase_->RemoveClumps(map);
   list_.RemoveClumps(map);
@@ -190,7 +193,7 @@ void World::Rebuild(collision::NeighborList::Rebuild kind) {
   // The histories set their active entries aside while the lists are rebuilt.
   geometry_history_.Detach(list_.geometry_keys());
   if (kind == collision::NeighborList::Rebuild::kFull) {
-    sphere_history_.Detach(list_.sphere_keys());
+    sphere_history_.Detach(list_.SphereKeys(store_));
     bool partial = false;
     if (options_.partial_rebuild && !topology_changed_) {
       const std::vector<int> moved = MovedClumps();
@@ -203,7 +206,7 @@ void World::Rebuild(collision::NeighborList::Rebuild kind) {
       broadphase_->SyncBodies(store_);
       list_.Build(store_, geometries_, *broadphase_, setup_.classes, names);
     }
-    sphere_history_.Remap(list_.sphere_keys());
+    sphere_history_.Remap(list_.SphereKeys(store_));
   } else {
     list_.BuildGeometry(store_, geometries_, setup_.classes, names);
   }

@@ -28,7 +28,7 @@ std::vector<Vec3> Vec3s(const Matrix<double>& m) {
 }
 
 void WriteHistory(Group& group, const contact::HistoryStore& store,
-                  std::span<const collision::PairKey> list_keys) {
+                  const collision::KeyView& list_keys) {
   const auto entries = store.ActiveEntries(list_keys);
   std::vector<std::int64_t> keys;
   keys.reserve(3 * entries.keys.size());
@@ -121,7 +121,7 @@ void WriteCheckpoint(const std::string& path, const dynamics::World& world,
     Group h = f.CreateGroup("history");
     Group hs = h.CreateGroup("spheres");
     WriteHistory(hs, const_cast<dynamics::World&>(world).sphere_history(),
-                 world.neighbor_list().sphere_keys());
+                 world.neighbor_list().SphereKeys(world.store()));
     Group hg = h.CreateGroup("geometry");
     WriteHistory(hg, const_cast<dynamics::World&>(world).geometry_history(),
                  world.neighbor_list().geometry_keys());

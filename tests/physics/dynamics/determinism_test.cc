@@ -2,8 +2,10 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
+#include <set>
 
 #include "seedbed/core/rng.h"
 #include "seedbed/io/checkpoint.h"
@@ -190,6 +192,58 @@ TEST(Determinism, PartialRebuildsGiveTheBitsOfFullRebuilds) {
               static_cast<long long>(pl.num_partial_builds()));
   EXPECT_EQ(full->world->geometries()[0].wrench.force,
             partial->world->geometries()[0].wrench.force);
+}
+
+// Clumps removed from a bed (as the bed trims those above the bin): the history of every other
+// contact stays with its pair. The sphere keys are computed from the spheres, so the history
+// must be set aside before the spheres are renumbered.
+TEST(Determinism, RemovedClumpsTakeOnlyTheirOwnHistoryWithThem) {
+  auto bed = MakeBed();
+  dynamics::World& w = *bed->world;
+  w.Run(4000);
+  const auto before = w.sphere_history().ActiveEntries(w.neighbor_list().SphereKeys(w.store()));
+  ASSERT_GT(before.keys.size(), 200u);
+  std::set<std::uint64_t> removed;
+  for (std::size_t i = 0; i < w.store().NumClumps(); i += 3) removed.insert(w.store().id[i]);
+  w.RemoveClumps([](int i) { return i % 3 == 0; });
+  const auto aside = w.sphere_history().ActiveEntries(w.neighbor_list().SphereKeys(w.store()));
+  EXPECT_EQ(aside.keys, before.keys) << "set aside as they were";
+  EXPECT_EQ(aside.values, before.values);
+
+  w.Run(1);
+  const auto after = w.sphere_history().ActiveEntries(w.neighbor_list().SphereKeys(w.store()));
+  const auto listed = w.neighbor_list().SphereKeys(w.store()).ToVector();
+  const std::set<collision::PairKey> in_list(listed.begin(), listed.end());
+  auto gone = [&](const collision::PairKey& k) {
+    return removed.count(k.a() >> 8) > 0 || removed.count(k.b() >> 8) > 0;
+  };
+  for (const auto& k : after.keys) {
+    EXPECT_FALSE(gone(k)) << "an entry of a removed clump";
+    EXPECT_TRUE(in_list.count(k)) << "an entry of no listed pair";
+  }
+  // The survivors' contacts carry their history through the step: present, and changed by no
+  // more than one step's worth.
+  const int stride = w.sphere_history().stride();
+  ASSERT_GT(stride, 0);
+  int survivors = 0, carried = 0, close = 0;
+  for (std::size_t i = 0; i < before.keys.size(); ++i) {
+    if (gone(before.keys[i])) continue;
+    ++survivors;
+    const auto it = std::lower_bound(after.keys.begin(), after.keys.end(), before.keys[i]);
+    if (it == after.keys.end() || !(*it == before.keys[i])) continue;
+    ++carried;
+    const std::size_t j = static_cast<std::size_t>(it - after.keys.begin());
+    double diff = 0, norm = 0;
+    for (int s = 0; s < stride; ++s) {
+      diff += std::abs(after.values[j * stride + s] - before.values[i * stride + s]);
+      norm += std::abs(before.values[i * stride + s]);
+    }
+    close += diff <= 0.2 * norm + 1e-12;
+  }
+  std::printf("contacts of surviving clumps: %d, carried %d, of them %d within 20 %%\n", survivors,
+              carried, close);
+  EXPECT_GT(carried, survivors * 8 / 10);
+  EXPECT_GT(close, carried * 9 / 10);
 }
 
 TEST(Determinism, RestartFromACheckpointContinuesBitForBit) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <tuple>
@@ -17,6 +18,12 @@ using particles::ClumpSpec;
 using particles::ParticleStore;
 
 // Random two- and three-sphere clumps in a box periodic along y.
+bool StrictlyIncreasing(const std::vector<PairKey>& keys) {
+  return std::adjacent_find(keys.begin(), keys.end(), [](const PairKey& x, const PairKey& y) {
+           return !(x < y);
+         }) == keys.end();
+}
+
 ParticleStore RandomClumps(int n, const Vec3& lo, const Vec3& hi, std::uint64_t seed) {
   ParticleStore store;
   Rng rng(seed);
@@ -121,7 +128,7 @@ TEST_P(NeighborListTest, MatchesBruteForceWithPeriodicImages) {
   const double L = 0.1;
   EXPECT_EQ(ListedSpherePairs(list), SpherePairsWithinSkin(store, skin, L));
   EXPECT_GT(bp.NumGhosts(), 0);
-  EXPECT_TRUE(std::is_sorted(list.sphere_keys().begin(), list.sphere_keys().end()));
+  EXPECT_TRUE(StrictlyIncreasing(list.SphereKeys(store).ToVector()));
 }
 
 TEST_P(NeighborListTest, RebuildTriggerFollowsHalfSkin) {
@@ -216,7 +223,7 @@ TEST(NeighborListPartial, KeepsEveryPairThatCanTouch) {
     ASSERT_TRUE(list.BuildPartial(store, {}, bp, classes, {"soil"}, moved));
     ASSERT_EQ(list.NeedsRebuild(store, {}), NeighborList::Rebuild::kNone);
     const auto listed = ListedSpherePairs(list);
-    EXPECT_TRUE(std::is_sorted(list.sphere_keys().begin(), list.sphere_keys().end()));
+    EXPECT_TRUE(StrictlyIncreasing(list.SphereKeys(store).ToVector()));
     // Pairs whose gap is less than the skin left to both spheres before they trigger again.
     int needed = 0, missing = 0;
     const auto& ref = list.sphere_reference();
@@ -365,11 +372,11 @@ TEST(NeighborListPartial, SweepAndPruneDeclines) {
   bp.SyncBodies(store);
   NeighborList list({0.002});
   list.Build(store, {}, bp, PairClassTable{1, {0}}, {"soil"});
-  const auto pairs = list.sphere_keys();
+  const auto pairs = list.SphereKeys(store).ToVector();
   const std::vector<int> moved = {3};
   EXPECT_FALSE(list.BuildPartial(store, {}, bp, PairClassTable{1, {0}}, {"soil"}, moved));
   EXPECT_EQ(list.num_builds(), 1);
-  EXPECT_EQ(list.sphere_keys(), pairs);
+  EXPECT_EQ(list.SphereKeys(store).ToVector(), pairs);
 }
 
 INSTANTIATE_TEST_SUITE_P(Algorithms, NeighborListTest,

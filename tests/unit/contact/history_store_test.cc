@@ -40,10 +40,12 @@ TEST(HistoryStore, RemapCarriesActiveEntriesByKeyAndStartsNewOnesAtZero) {
   h.Reset(4);  // a = 8 ends: zeroed and inactive
   EXPECT_EQ(h.NumActive(), 9u);
   EXPECT_THROW(h.Remap(first), InternalError) << "a store that mirrors a list is detached first";
-  EXPECT_THROW(h.Detach({first.data(), first.size() - 1}), InternalError) << "keys of another size";
+  EXPECT_THROW(h.Detach(std::span<const PairKey>(first.data(), first.size() - 1)), InternalError)
+      << "keys of another size";
   h.Detach(first);
   EXPECT_EQ(h.size(), 0u);
-  EXPECT_EQ(h.ActiveEntries({}).keys.size(), 9u) << "set aside: the active entries only";
+  EXPECT_EQ(h.ActiveEntries(std::span<const PairKey>()).keys.size(), 9u)
+      << "set aside: the active entries only";
   // The new list drops a = 0 and 2, keeps the rest and adds the odd ones in between.
   std::vector<PairKey> next;
   for (std::uint64_t a = 3; a < 22; ++a) next.push_back(Key(a, a + 1));
