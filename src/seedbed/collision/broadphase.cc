@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 
 #include "seedbed/collision/bullet.h"
@@ -15,6 +17,21 @@
 namespace seedbed::collision {
 
 namespace {
+
+// Bullet's aligned allocations go straight to malloc, which aligns to 16 bytes already: Bullet's
+// default adds a pointer and the alignment to every block (a 88-byte tree node took a 128-byte
+// chunk instead of 96). Installed before main, before any Bullet object exists; every block is
+// freed with free().
+void* BulletAlloc(std::size_t size, int alignment) {
+  if (alignment <= static_cast<int>(alignof(std::max_align_t))) return std::malloc(size);
+  const auto a = static_cast<std::size_t>(alignment);
+  return std::aligned_alloc(a, (size + a - 1) / a * a);
+}
+void BulletFree(void* block) { std::free(block); }
+[[maybe_unused]] const bool kBulletAllocatorSet = [] {
+  btAlignedAllocSetCustomAligned(&BulletAlloc, &BulletFree);
+  return true;
+}();
 
 // Collision groups of sweep-and-prune's proxies (bits above Bullet's predefined filters): a
 // ghost meets only real clumps. The tree's traversal filters ghost pairs itself.
