@@ -377,7 +377,7 @@ bool Broadphase::SupportsQueries() const {
 std::size_t Broadphase::FindPairsOf(std::span<const Aabb> boxes, std::span<const int> changed,
                                     std::span<const int> moved, std::span<const char> is_moved,
                                     double ghost_margin,
-                                    const std::function<void(const BodyPair&)>& visit) {
+                                    const std::function<void(int, const BodyPair&)>& visit) {
   Impl& m = *impl_;
   if (!SupportsQueries()) throw InternalError("Broadphase::FindPairsOf: needs the dynamic tree");
   if (boxes.size() != m.clumps.size() || is_moved.size() != m.clumps.size()) {
@@ -385,21 +385,17 @@ std::size_t Broadphase::FindPairsOf(std::span<const Aabb> boxes, std::span<const
   }
   for (int i : changed) m.Update(i, boxes[i], ghost_margin);
   // The queries only read the tree (btDbvt::collideTV keeps its stack locally), so the threads
-  // share them, each a contiguous block of the moved clumps; the pairs are visited in that
-  // order afterwards, the order of one thread.
+  // share them, each a contiguous block of the moved clumps, and hand over what they find.
   struct Collect : btDbvt::ICollide {
     std::vector<const btDbvtNode*> hits;
     void Process(const btDbvtNode* leaf) override { hits.push_back(leaf); }
   };
   const int n = static_cast<int>(moved.size());
-  std::vector<std::vector<BodyPair>> blocks;
-#pragma omp parallel if (n > 128)
+  std::size_t found = 0;
+#pragma omp parallel reduction(+ : found) if (n > 128)
   {
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
-#pragma omp single
-    blocks.resize(threads);
     Collect collect;
-    std::vector<BodyPair>& out = blocks[t];
     const int lo = static_cast<int>(static_cast<std::int64_t>(n) * t / threads);
     const int hi = static_cast<int>(static_cast<std::int64_t>(n) * (t + 1) / threads);
     for (int k = lo; k < hi; ++k) {
@@ -426,15 +422,11 @@ std::size_t Broadphase::FindPairsOf(std::span<const Aabb> boxes, std::span<const
           if (!box_a.Overlaps(box_b)) continue;
           p.a = i, p.image_a = image_a;
           if (p.a > p.b) std::swap(p.a, p.b), std::swap(p.image_a, p.image_b);
-          out.push_back(p);
+          visit(t, p);
+          ++found;
         }
       }
     }
-  }
-  std::size_t found = 0;
-  for (const auto& block : blocks) {
-    for (const BodyPair& p : block) visit(p);
-    found += block.size();
   }
   return found;
 }

@@ -87,11 +87,15 @@ class Broadphase {
   // The pairs of the clumps listed in `moved` (ascending; is_moved[j] != 0 marks them) with any
   // clump, after moving the clumps in `changed` (a subset of `moved`) to their boxes: Bullet's
   // tree is queried with each moved clump's proxies (and ghost) instead of updating every pair,
-  // so the cost is that of the moved clumps. A pair of two moved clumps is handed over once;
-  // the order is the tree's. Dynamic tree only (SupportsQueries()).
+  // so the cost is that of the moved clumps. A pair of two moved clumps is handed over once.
+  // The queries run on the threads (up to omp_get_max_threads(), each a contiguous block of
+  // `moved`), and `visit(thread, pair)` is called on the thread that found the pair, so the
+  // pairs are not collected: what one thread hands over is in the order of its block, and the
+  // caller sorts. Dynamic tree only (SupportsQueries()).
   std::size_t FindPairsOf(std::span<const Aabb> boxes, std::span<const int> changed,
                           std::span<const int> moved, std::span<const char> is_moved,
-                          double ghost_margin, const std::function<void(const BodyPair&)>& visit);
+                          double ghost_margin,
+                          const std::function<void(int thread, const BodyPair&)>& visit);
   // Whether FindPairsOf is available (sweep-and-prune has no fast box query).
   bool SupportsQueries() const;
   // Number of ghost proxies after the last FindPairs.

@@ -1,7 +1,10 @@
 #include "seedbed/collision/neighbor_list.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 #include "seedbed/core/error.h"
@@ -304,12 +307,36 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
   }
   num_proxy_updates_ += static_cast<std::int64_t>(changed.size());
   // The moved clumps' pairs, found afresh and sorted; the others' pairs are kept as they are.
-  std::vector<SpherePair> fresh;
-  std::vector<PairKey> fresh_keys;
+  // Each thread expands the clump pairs it finds into its own lists, which are then joined (the
+  // sort makes the order of the join irrelevant); an error (a missing contact law) is raised
+  // after the threads.
+  struct Found {
+    std::vector<SpherePair> pairs;
+    std::vector<PairKey> keys;
+    std::exception_ptr error;
+  };
+  std::vector<Found> found(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
   broadphase.FindPairsOf(proxy_boxes_, changed, moved, is_moved, ghost_margin_,
-                         [&](const BodyPair& bp) {
-                           AddSpherePairs(store, classes, material_names, bp, fresh, fresh_keys);
+                         [&](int t, const BodyPair& bp) {
+                           Found& f = found[static_cast<std::size_t>(t)];
+                           if (f.error) return;
+                           try {
+                             AddSpherePairs(store, classes, material_names, bp, f.pairs, f.keys);
+                           } catch (...) {
+                             f.error = std::current_exception();
+                           }
                          });
+  for (const Found& f : found) {
+    if (f.error) std::rethrow_exception(f.error);
+  }
+  std::vector<SpherePair> fresh = std::move(found[0].pairs);
+  std::vector<PairKey> fresh_keys = std::move(found[0].keys);
+  for (std::size_t t = 1; t < found.size(); ++t) {
+    fresh.insert(fresh.end(), found[t].pairs.begin(), found[t].pairs.end());
+    fresh_keys.insert(fresh_keys.end(), found[t].keys.begin(), found[t].keys.end());
+    std::vector<SpherePair>().swap(found[t].pairs);
+    std::vector<PairKey>().swap(found[t].keys);
+  }
   std::vector<ClassRange> unused;
   SortByKey(fresh, fresh_keys, unused);
   auto class_of = [&](const SpherePair& p) {
