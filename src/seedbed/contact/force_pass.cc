@@ -143,6 +143,9 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
       geometry_generation != geometry_forces.generation || gpairs.size() != geometry_forces.size();
   if (fresh) sphere_forces.Resize(pairs.size());
   if (gfresh) geometry_forces.Resize(gpairs.size());
+  // Room for every pair to start a contact in this pass.
+  sphere_history.Prepare();
+  geometry_history.Prepare();
   // Each block takes the places of its touching pairs' results from these counters.
   std::atomic<std::uint32_t> next_slot{0}, next_gslot{0};
   sphere_forces.generation = sphere_generation;
@@ -181,8 +184,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
           if (was_touching || fresh) sphere_forces.slot[k] = PairForces::kNone;
           continue;
         }
-        s.history = sphere_history.Slots(k);
-        sphere_history.SetActive(k);
+        s.history = sphere_history.Activate(k);
         blk.index[n] = k;
         max_rel = std::max(max_rel, s.overlap / std::min(s.radius_a, s.radius_b));
         ++n;
@@ -224,8 +226,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
           if (was_touching || gfresh) geometry_forces.slot[k] = PairForces::kNone;
           continue;
         }
-        s.history = geometry_history.Slots(k);
-        geometry_history.SetActive(k);
+        s.history = geometry_history.Activate(k);
         blk.index[n] = k;
         max_rel = std::max(max_rel, s.overlap / s.radius_a);
         ++n;

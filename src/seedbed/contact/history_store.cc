@@ -6,35 +6,75 @@
 
 namespace seedbed::contact {
 
+namespace {
+// Entries are handled in chunks of this many, which the threads share; no result depends on
+// the cut.
+constexpr std::size_t kChunk = 8192;
+// Places beyond what a pass can need, so that a buffer is not remade for every few contacts.
+constexpr std::size_t kSpare = 4096;
+}  // namespace
+
+HistoryStore::HistoryStore(const HistoryStore& other)
+    : stride_(other.stride_), slot_(other.slot_), pending_(other.pending_) {
+  const std::size_t stride = static_cast<std::size_t>(stride_);
+  std::size_t n_active = 0;
+  for (std::uint32_t s : slot_) n_active += s != kNone;
+  Reserve(n_active + slot_.size() + kSpare);
+  std::uint32_t p = 0;
+  for (std::uint32_t& s : slot_) {
+    if (s == kNone) continue;
+    std::copy_n(other.values_.data() + std::size_t{s} * stride, stride,
+                values_.data() + std::size_t{p} * stride);
+    s = p++;
+  }
+  used_ = p;
+  active_ = p;
+}
+
+HistoryStore& HistoryStore::operator=(const HistoryStore& other) {
+  if (this == &other) return *this;
+  HistoryStore copy(other);
+  stride_ = copy.stride_;
+  slot_ = std::move(copy.slot_);
+  values_ = std::move(copy.values_);
+  capacity_ = copy.capacity_;
+  used_ = copy.used_.load();
+  active_ = copy.active_.load();
+  pending_ = std::move(copy.pending_);
+  return *this;
+}
+
 void HistoryStore::SetStride(int stride) {
   if (stride == stride_) return;
-  if (size_ != 0 || !pending_.keys.empty()) {
+  if (!slot_.empty() || !pending_.keys.empty()) {
     throw InternalError("HistoryStore::SetStride on a non-empty store");
   }
   stride_ = stride;
 }
 
-namespace {
-// Entries are handled in chunks of this many, which the threads share; no result depends on
-// the cut.
-constexpr std::size_t kChunk = 8192;
-}  // namespace
+void HistoryStore::Reserve(std::size_t places) {
+  LazyArray<double> fresh;
+  fresh.Reserve(places * static_cast<std::size_t>(stride_));
+  values_ = std::move(fresh);
+  capacity_ = places;
+}
 
 void HistoryStore::Detach(const collision::KeyView& keys) {
-  if (size_ == 0) return;
-  if (keys.size() != size_) {
+  const std::size_t n = slot_.size();
+  if (n == 0) return;
+  if (keys.size() != n) {
     throw InternalError("HistoryStore::Detach: the keys are not those of the store");
   }
   const std::size_t stride = static_cast<std::size_t>(stride_);
-  const auto n_chunks = static_cast<std::int64_t>((size_ + kChunk - 1) / kChunk);
+  const auto n_chunks = static_cast<std::int64_t>((n + kChunk - 1) / kChunk);
   // The active entries of each chunk are counted, then copied to their places in order.
   std::vector<std::size_t> start(n_chunks + 1, 0);
 #pragma omp parallel for schedule(static) if (n_chunks > 1)
   for (std::int64_t c = 0; c < n_chunks; ++c) {
     const std::size_t lo = static_cast<std::size_t>(c) * kChunk;
-    const std::size_t hi = std::min(size_, lo + kChunk);
-    start[c + 1] =
-        static_cast<std::size_t>(std::count(active_.begin() + lo, active_.begin() + hi, 1));
+    const std::size_t hi = std::min(n, lo + kChunk);
+    start[c + 1] = static_cast<std::size_t>(
+        std::count_if(slot_.begin() + lo, slot_.begin() + hi, [](auto s) { return s != kNone; }));
   }
   for (std::int64_t c = 0; c < n_chunks; ++c) start[c + 1] += start[c];
   Entries aside;
@@ -43,18 +83,20 @@ void HistoryStore::Detach(const collision::KeyView& keys) {
 #pragma omp parallel for schedule(static) if (n_chunks > 1)
   for (std::int64_t c = 0; c < n_chunks; ++c) {
     const std::size_t lo = static_cast<std::size_t>(c) * kChunk;
-    const std::size_t hi = std::min(size_, lo + kChunk);
+    const std::size_t hi = std::min(n, lo + kChunk);
     std::size_t to = start[c];
     for (std::size_t i = lo; i < hi; ++i) {
-      if (!active_[i]) continue;
+      if (slot_[i] == kNone) continue;
       aside.keys[to] = keys[i];
-      std::copy_n(values_.data() + i * stride, stride, aside.values.data() + to * stride);
+      std::copy_n(Slots(i), stride, aside.values.data() + to * stride);
       ++to;
     }
   }
-  decltype(values_)().swap(values_);
-  decltype(active_)().swap(active_);
-  size_ = 0;
+  std::vector<std::uint32_t>().swap(slot_);
+  values_ = LazyArray<double>();
+  capacity_ = 0;
+  used_ = 0;
+  active_ = 0;
   if (pending_.keys.empty()) {
     pending_ = std::move(aside);
     return;
@@ -82,17 +124,19 @@ void HistoryStore::Detach(const collision::KeyView& keys) {
 }
 
 void HistoryStore::Remap(const collision::KeyView& keys) {
-  if (size_ != 0) throw InternalError("HistoryStore::Remap: Detach first");
+  if (!slot_.empty()) throw InternalError("HistoryStore::Remap: Detach first");
   const std::size_t n = keys.size();
-  const std::size_t stride = static_cast<std::size_t>(stride_);
   const std::vector<collision::PairKey>& old = pending_.keys;
-  // Fresh buffers, filled on the threads (no serial zeroing first).
-  values_.resize(n * stride);
-  active_.resize(n);
+  // The entries set aside keep their order as places 0, 1, ...; those whose key is not listed
+  // any more leave a place behind until the next rebuild.
+  Reserve(old.size() + n + kSpare);
+  std::copy(pending_.values.begin(), pending_.values.end(), values_.data());
+  slot_.resize(n);
   // Each new key looks for itself among the entries set aside (sorted): a merge, cut into chunks
   // of the new list that start with a binary search among them.
   const auto n_chunks = static_cast<std::int64_t>((n + kChunk - 1) / kChunk);
-#pragma omp parallel for schedule(static) if (n_chunks > 1)
+  std::int64_t matched = 0;
+#pragma omp parallel for schedule(static) reduction(+ : matched) if (n_chunks > 1)
   for (std::int64_t c = 0; c < n_chunks; ++c) {
     const std::size_t lo = static_cast<std::size_t>(c) * kChunk;
     const std::size_t hi = std::min(n, lo + kChunk);
@@ -101,40 +145,74 @@ void HistoryStore::Remap(const collision::KeyView& keys) {
     for (std::size_t j = lo; j < hi; ++j) {
       const collision::PairKey key = keys[j];
       while (i < old.size() && old[i] < key) ++i;
-      double* to = values_.data() + j * stride;
       if (i < old.size() && old[i] == key) {
-        std::copy_n(pending_.values.data() + i * stride, stride, to);
-        active_[j] = 1;
+        slot_[j] = static_cast<std::uint32_t>(i);
+        ++matched;
       } else {
-        std::fill_n(to, stride, 0.0);
-        active_[j] = 0;
+        slot_[j] = kNone;
       }
     }
   }
-  size_ = n;
+  used_ = static_cast<std::uint32_t>(old.size());
+  active_ = matched;
   pending_ = {};
 }
 
+void HistoryStore::Prepare() {
+  const std::size_t n = slot_.size();
+  if (n == 0) return;
+  const std::size_t used = used_.load(std::memory_order_relaxed);
+  const auto active = static_cast<std::size_t>(active_.load(std::memory_order_relaxed));
+  if (used + n > capacity_ || used > 2 * active + kSpare) Compact(n);
+}
+
+void HistoryStore::Compact(std::size_t room) {
+  const std::size_t stride = static_cast<std::size_t>(stride_);
+  const auto active = static_cast<std::size_t>(active_.load());
+  LazyArray<double> old = std::move(values_);
+  Reserve(active + room + kSpare);
+  std::uint32_t p = 0;
+  for (std::uint32_t& s : slot_) {
+    if (s == kNone) continue;
+    std::copy_n(old.data() + std::size_t{s} * stride, stride,
+                values_.data() + std::size_t{p} * stride);
+    s = p++;
+  }
+  used_ = p;
+  active_ = p;
+}
+
+double* HistoryStore::Activate(std::size_t i) {
+  if (slot_[i] == kNone) {
+    const std::uint32_t p = used_.fetch_add(1, std::memory_order_relaxed);
+    slot_[i] = p;
+    std::fill_n(values_.data() + std::size_t{p} * stride_, stride_, 0.0);
+    active_.fetch_add(1, std::memory_order_relaxed);
+  }
+  return Slots(i);
+}
+
 void HistoryStore::Reset(std::size_t i) {
-  std::fill_n(values_.data() + i * stride_, stride_, 0.0);
-  active_[i] = 0;
+  if (slot_[i] == kNone) return;
+  slot_[i] = kNone;
+  active_.fetch_sub(1, std::memory_order_relaxed);
 }
 
 std::size_t HistoryStore::NumActive() const {
-  return static_cast<std::size_t>(std::count(active_.begin(), active_.end(), 1));
+  return static_cast<std::size_t>(
+      std::count_if(slot_.begin(), slot_.end(), [](auto s) { return s != kNone; }));
 }
 
 HistoryStore::Entries HistoryStore::ActiveEntries(const collision::KeyView& keys) const {
-  if (size_ == 0) return pending_;
-  if (keys.size() != size_) {
+  if (slot_.empty()) return pending_;
+  if (keys.size() != slot_.size()) {
     throw InternalError("HistoryStore::ActiveEntries: the keys are not those of the store");
   }
   Entries e;
-  for (std::size_t i = 0; i < size_; ++i) {
-    if (!active_[i]) continue;
+  for (std::size_t i = 0; i < slot_.size(); ++i) {
+    if (slot_[i] == kNone) continue;
     e.keys.push_back(keys[i]);
-    e.values.insert(e.values.end(), values_.begin() + i * stride_,
-                    values_.begin() + (i + 1) * stride_);
+    e.values.insert(e.values.end(), Slots(i), Slots(i) + stride_);
   }
   return e;
 }

@@ -1,56 +1,47 @@
-// Per-contact history in one flat buffer (DESIGN decision 4), keyed by the sphere-pair key.
+// Per-contact history (DESIGN decision 4), keyed by the sphere-pair key, kept for the touching
+// pairs only.
 //
 // The store mirrors a sorted key list (the neighbour list's, through a KeyView: the sphere
 // pairs' keys are computed from the pairs, not stored) without a copy of it: entry i belongs to
-// keys[i] and has `stride` doubles plus an "active" flag. Before the list is rebuilt,
-// Detach(keys) sets the active entries aside with their keys (a third of the entries of a
-// settled bed) and frees the rest; after it, Remap(new keys) places them by a merge of the two
-// sorted lists, so the history of a contact survives neighbour-list rebuilds; entries of new
-// keys start inactive and zeroed. The force pass zeroes and deactivates an entry as soon as its
-// contact separates, so a contact that ends and starts again begins afresh.
+// keys[i]. An entry is active while its contact touches; only then does it hold `stride`
+// doubles, at a place of a lazily mapped buffer (a third of a settled bed's pairs touch, so the
+// other two thirds cost 4 bytes each). The force pass activates an entry when its contact
+// starts (its slots start at zero) and deactivates it as soon as the contact separates, so a
+// contact that ends and starts again begins afresh. Places are taken on the threads as contacts
+// start, so where an entry lies depends on the schedule; its values never do, and every reader
+// goes by entry index.
+//
+// Before the list is rebuilt, Detach(keys) sets the active entries aside with their keys and
+// frees the rest; after it, Remap(new keys) places them by a merge of the two sorted lists, so
+// the history of a contact survives neighbour-list rebuilds. Places left behind by contacts
+// that ended are given up at the next rebuild, or by Prepare() when they outnumber the active
+// entries.
 //
 // Checkpoints carry only active entries (ActiveEntries()); Restore() hands them back, Detach()
 // sets them aside with the active ones, and the next Remap() places them.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
-#include <memory>
-#include <new>
 #include <span>
-#include <utility>
 #include <vector>
 
 #include "seedbed/collision/contact_key.h"
+#include "seedbed/core/lazy_array.h"
 
 namespace seedbed::contact {
 
-// An allocator whose vectors leave new elements of trivial types uninitialized (every element
-// is written before it is read): Remap fills a fresh buffer on the threads, with no serial
-// zeroing first.
-template <class T>
-struct UninitializedAllocator : std::allocator<T> {
-  using std::allocator<T>::allocator;
-  template <class U>
-  struct rebind {
-    using other = UninitializedAllocator<U>;
-  };
-  template <class U>
-  void construct(U* p) noexcept {
-    ::new (static_cast<void*>(p)) U;
-  }
-  template <class U, class... Args>
-  void construct(U* p, Args&&... args) {
-    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
-  }
-};
-
 class HistoryStore {
  public:
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+
   explicit HistoryStore(int stride = 0) : stride_(stride) {}
+  HistoryStore(const HistoryStore& other);
+  HistoryStore& operator=(const HistoryStore& other);
 
   void SetStride(int stride);
   int stride() const { return stride_; }
-  std::size_t size() const { return size_; }
+  std::size_t size() const { return slot_.size(); }
 
   // Sets the active entries aside with their keys (`keys` is the list the store mirrors, of
   // size()), with any restored entries (which win over an entry of the same key), and frees the
@@ -62,13 +53,23 @@ class HistoryStore {
   // the skin, so they cannot be touching).
   void Remap(const collision::KeyView& keys);
 
-  double* Slots(std::size_t i) { return values_.data() + i * stride_; }
-  const double* Slots(std::size_t i) const { return values_.data() + i * stride_; }
-  bool Active(std::size_t i) const { return active_[i] != 0; }
-  void SetActive(std::size_t i) { active_[i] = 1; }
-  // Zeroes the slots and clears the flag.
+  // Before a force pass (one thread): room for every entry to start a contact in the pass, and
+  // the places of ended contacts given up when they outnumber the active entries.
+  void Prepare();
+  bool Active(std::size_t i) const { return slot_[i] != kNone; }
+  // The slots of an active entry.
+  double* Slots(std::size_t i) { return values_.data() + std::size_t{slot_[i]} * stride_; }
+  const double* Slots(std::size_t i) const {
+    return values_.data() + std::size_t{slot_[i]} * stride_;
+  }
+  // Makes entry i active (its slots zero when it was not) and returns its slots. Safe on the
+  // threads for distinct i, after Prepare().
+  double* Activate(std::size_t i);
+  // Deactivates entry i (its contact ended): the next Activate starts it at zero.
   void Reset(std::size_t i);
   std::size_t NumActive() const;
+  // Places handed out in the buffer since it was last made (active entries and ended ones).
+  std::size_t PlacesUsed() const { return used_.load(); }
 
   struct Entries {
     std::vector<collision::PairKey> keys;
@@ -82,11 +83,17 @@ class HistoryStore {
   void Restore(Entries entries);
 
  private:
+  // Moves the active entries to the front of a fresh buffer with room for `room` more.
+  void Compact(std::size_t room);
+  void Reserve(std::size_t entries);
+
   int stride_;
-  std::size_t size_ = 0;
-  std::vector<double, UninitializedAllocator<double>> values_;
-  std::vector<std::uint8_t, UninitializedAllocator<std::uint8_t>> active_;
-  Entries pending_;  // set aside by Detach or Restore, placed by Remap
+  std::vector<std::uint32_t> slot_;      // per entry of the list: its place, or kNone
+  LazyArray<double> values_;             // places x stride
+  std::size_t capacity_ = 0;             // places values_ has room for
+  std::atomic<std::uint32_t> used_{0};   // places handed out
+  std::atomic<std::int64_t> active_{0};  // active entries
+  Entries pending_;                      // set aside by Detach or Restore, placed by Remap
 };
 
 }  // namespace seedbed::contact

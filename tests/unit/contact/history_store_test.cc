@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "seedbed/core/error.h"
@@ -26,9 +27,8 @@ std::vector<PairKey> Keys(std::uint64_t n, std::uint64_t step, std::uint64_t off
 void Fill(HistoryStore& h, const std::vector<PairKey>& keys, int every) {
   for (std::size_t i = 0; i < keys.size(); ++i) {
     if (i % every != 0) continue;
-    h.SetActive(i);
-    for (int s = 0; s < h.stride(); ++s)
-      h.Slots(i)[s] = static_cast<double>(keys[i].a()) + 0.25 * s;
+    double* slots = h.Activate(i);
+    for (int s = 0; s < h.stride(); ++s) slots[s] = static_cast<double>(keys[i].a()) + 0.25 * s;
   }
 }
 
@@ -37,7 +37,7 @@ TEST(HistoryStore, RemapCarriesActiveEntriesByKeyAndStartsNewOnesAtZero) {
   const auto first = Keys(10, 2);  // a = 0, 2, ..., 18
   h.Remap(first);
   Fill(h, first, 1);
-  h.Reset(4);  // a = 8 ends: zeroed and inactive
+  h.Reset(4);  // a = 8 ends: inactive
   EXPECT_EQ(h.NumActive(), 9u);
   EXPECT_THROW(h.Remap(first), InternalError) << "a store that mirrors a list is detached first";
   EXPECT_THROW(h.Detach(std::span<const PairKey>(first.data(), first.size() - 1)), InternalError)
@@ -55,11 +55,17 @@ TEST(HistoryStore, RemapCarriesActiveEntriesByKeyAndStartsNewOnesAtZero) {
     const std::uint64_t a = next[i].a();
     const bool carried = a % 2 == 0 && a <= 18 && a != 8;
     EXPECT_EQ(h.Active(i), carried) << "a = " << a;
-    for (int s = 0; s < 3; ++s) {
-      EXPECT_EQ(h.Slots(i)[s], carried ? static_cast<double>(a) + 0.25 * s : 0.0) << "a = " << a;
-    }
+    if (!carried) continue;
+    for (int s = 0; s < 3; ++s) EXPECT_EQ(h.Slots(i)[s], static_cast<double>(a) + 0.25 * s);
   }
   EXPECT_EQ(h.NumActive(), 7u);  // 4, 6, 10, 12, 14, 16, 18
+  // A contact that starts begins at zero, also in the place of one that ended.
+  h.Reset(1);  // a = 4
+  for (std::size_t i : {std::size_t{0}, std::size_t{1}}) {
+    const double* slots = h.Activate(i);
+    for (int s = 0; s < 3; ++s) EXPECT_EQ(slots[s], 0.0) << "entry " << i;
+  }
+  EXPECT_EQ(h.NumActive(), 8u);
 }
 
 // The merge is cut into chunks of 8192 new keys that the threads share; the result must not
@@ -81,7 +87,7 @@ TEST(HistoryStore, RemapOfManyKeysIsTheSameOnOneAndTwoThreads) {
     std::vector<bool> a;
     for (std::size_t i = 0; i < h.size(); ++i) {
       a.push_back(h.Active(i));
-      s.insert(s.end(), h.Slots(i), h.Slots(i) + 2);
+      if (h.Active(i)) s.insert(s.end(), h.Slots(i), h.Slots(i) + 2);
     }
     slots.push_back(s);
     active.push_back(a);
@@ -95,6 +101,53 @@ TEST(HistoryStore, RemapOfManyKeysIsTheSameOnOneAndTwoThreads) {
   omp_set_num_threads(omp_get_num_procs());
   EXPECT_EQ(slots[0], slots[1]);
   EXPECT_EQ(active[0], active[1]);
+}
+
+// Contacts starting and ending over many passes without a rebuild: every active entry keeps
+// what was last written to it, a restarted one begins at zero, and the places of ended
+// contacts are given up before they outnumber the active ones by much.
+TEST(HistoryStore, ContactsThatComeAndGoKeepTheirValuesAndBoundedPlaces) {
+  const auto keys = Keys(20000, 1);
+  HistoryStore h(2);
+  h.Remap(keys);
+  std::vector<double> expect(keys.size(), -1);  // -1: inactive
+  std::size_t most = 0;
+  for (int pass = 0; pass < 60; ++pass) {
+    h.Prepare();
+#pragma omp parallel for schedule(dynamic, 256)
+    for (int i = 0; i < static_cast<int>(keys.size()); ++i) {
+      const int phase = (i * 7 + pass) % 5;
+      if (phase < 2) {
+        h.Reset(i);
+        expect[i] = -1;
+        continue;
+      }
+      double* slots = h.Activate(i);
+      if (expect[i] < 0) {
+        EXPECT_EQ(slots[0], 0.0);
+        EXPECT_EQ(slots[1], 0.0);
+      } else {
+        EXPECT_EQ(slots[0], expect[i]);
+        EXPECT_EQ(slots[1], -expect[i]);
+      }
+      expect[i] = slots[0] = pass * 100000.0 + i;
+      slots[1] = -slots[0];
+    }
+    most = std::max(most, h.PlacesUsed());
+  }
+  std::size_t active = 0;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    ASSERT_EQ(h.Active(i), expect[i] >= 0) << "entry " << i;
+    if (expect[i] < 0) continue;
+    ++active;
+    EXPECT_EQ(h.Slots(i)[0], expect[i]);
+  }
+  EXPECT_EQ(h.NumActive(), active);
+  // Three fifths active; a pass can start every entry, so the buffer may hold up to twice the
+  // active ones plus the spare before it is remade.
+  EXPECT_LE(most, 2 * active + keys.size() + 4096);
+  const auto entries = h.ActiveEntries(keys);
+  EXPECT_EQ(entries.keys.size(), active);
 }
 
 TEST(HistoryStore, RestoredEntriesArePlacedByTheNextRemap) {
