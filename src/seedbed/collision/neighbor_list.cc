@@ -146,7 +146,10 @@ PairKey NeighborList::SphereKeyOf(const particles::ParticleStore& store, std::si
   const auto i = static_cast<std::int32_t>(k);
   std::uint32_t cls = 0;
   for (const ClassRange& r : sphere_ranges_) {
-    if (i >= r.begin && i < r.end) cls = r.pair_class;
+    if (i >= r.begin && i < r.end) {
+      cls = r.pair_class;
+      break;
+    }
   }
   return KeyOf(store, cls, sphere_pairs_[k]);
 }

@@ -16,19 +16,7 @@ constexpr std::size_t kSpare = 4096;
 
 HistoryStore::HistoryStore(const HistoryStore& other)
     : stride_(other.stride_), slot_(other.slot_), pending_(other.pending_) {
-  const std::size_t stride = static_cast<std::size_t>(stride_);
-  std::size_t n_active = 0;
-  for (std::uint32_t s : slot_) n_active += s != kNone;
-  Reserve(n_active + slot_.size() + kSpare);
-  std::uint32_t p = 0;
-  for (std::uint32_t& s : slot_) {
-    if (s == kNone) continue;
-    std::copy_n(other.values_.data() + std::size_t{s} * stride, stride,
-                values_.data() + std::size_t{p} * stride);
-    s = p++;
-  }
-  used_ = p;
-  active_ = p;
+  PackActive(other.values_, NumActive(), slot_.size());
 }
 
 HistoryStore& HistoryStore::operator=(const HistoryStore& other) {
@@ -163,18 +151,19 @@ void HistoryStore::Prepare() {
   if (n == 0) return;
   const std::size_t used = used_.load(std::memory_order_relaxed);
   const auto active = static_cast<std::size_t>(active_.load(std::memory_order_relaxed));
-  if (used + n > capacity_ || used > 2 * active + kSpare) Compact(n);
+  if (used + n > capacity_ || used > 2 * active + kSpare) {
+    const LazyArray<double> old = std::move(values_);
+    PackActive(old, active, n);
+  }
 }
 
-void HistoryStore::Compact(std::size_t room) {
+void HistoryStore::PackActive(const LazyArray<double>& from, std::size_t active, std::size_t room) {
   const std::size_t stride = static_cast<std::size_t>(stride_);
-  const auto active = static_cast<std::size_t>(active_.load());
-  LazyArray<double> old = std::move(values_);
   Reserve(active + room + kSpare);
   std::uint32_t p = 0;
   for (std::uint32_t& s : slot_) {
     if (s == kNone) continue;
-    std::copy_n(old.data() + std::size_t{s} * stride, stride,
+    std::copy_n(from.data() + std::size_t{s} * stride, stride,
                 values_.data() + std::size_t{p} * stride);
     s = p++;
   }

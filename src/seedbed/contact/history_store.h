@@ -83,8 +83,9 @@ class HistoryStore {
   void Restore(Entries entries);
 
  private:
-  // Moves the active entries to the front of a fresh buffer with room for `room` more.
-  void Compact(std::size_t room);
+  // Places the active entries (slot_ into `from`, `active` of them) at the front of a fresh
+  // buffer with room for `room` more, and renumbers slot_.
+  void PackActive(const LazyArray<double>& from, std::size_t active, std::size_t room);
   void Reserve(std::size_t entries);
 
   int stride_;
