@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
+#include <string>
 
 #include "seedbed/collision/bullet.h"
 #include "seedbed/core/error.h"
@@ -254,6 +255,17 @@ struct Broadphase::Impl {
     return true;
   }
 
+  void UpdateChanged(std::span<const int> changed, const Broadphase::BoxOf& box_of,
+                     double ghost_margin, const char* caller) {
+    for (int i : changed) {
+      if (i < 0 || static_cast<std::size_t>(i) >= clumps.size()) {
+        throw InternalError(std::string("Broadphase::") + caller +
+                            ": a changed clump is not in SyncBodies");
+      }
+      Update(i, box_of(i), ghost_margin);
+    }
+  }
+
   void Update(int i, const Aabb& target, double ghost_margin) {
     const PeriodicAxis& per = options.periodic;
     Body& body = clumps[i];
@@ -336,14 +348,11 @@ void Broadphase::RemoveClumps(std::span<const int> map) {
   m.clumps = std::move(kept);
 }
 
-std::size_t Broadphase::FindPairs(std::span<const Aabb> boxes, std::span<const int> changed,
+std::size_t Broadphase::FindPairs(std::span<const int> changed, const BoxOf& box_of,
                                   double ghost_margin,
                                   const std::function<void(const BodyPair&)>& visit) {
   Impl& m = *impl_;
-  if (boxes.size() != m.clumps.size()) {
-    throw InternalError("Broadphase::FindPairs: clump count differs from SyncBodies");
-  }
-  for (int i : changed) m.Update(i, boxes[i], ghost_margin);
+  m.UpdateChanged(changed, box_of, ghost_margin, "FindPairs");
   std::size_t found = 0;
   if (m.use_tree) {
     // Every pair of overlapping leaves, from Bullet's tree traversal (each pair once). The tree
@@ -374,16 +383,16 @@ bool Broadphase::SupportsQueries() const {
   return impl_->options.algorithm == BroadphaseAlgorithm::kDynamicTree;
 }
 
-std::size_t Broadphase::FindPairsOf(std::span<const Aabb> boxes, std::span<const int> changed,
+std::size_t Broadphase::FindPairsOf(std::span<const int> changed, const BoxOf& box_of,
                                     std::span<const int> moved, std::span<const char> is_moved,
                                     double ghost_margin,
                                     const std::function<void(int, const BodyPair&)>& visit) {
   Impl& m = *impl_;
   if (!SupportsQueries()) throw InternalError("Broadphase::FindPairsOf: needs the dynamic tree");
-  if (boxes.size() != m.clumps.size() || is_moved.size() != m.clumps.size()) {
+  if (is_moved.size() != m.clumps.size()) {
     throw InternalError("Broadphase::FindPairsOf: clump count differs from SyncBodies");
   }
-  for (int i : changed) m.Update(i, boxes[i], ghost_margin);
+  m.UpdateChanged(changed, box_of, ghost_margin, "FindPairsOf");
   // The queries only read the tree (btDbvt::collideTV keeps its stack locally), so the threads
   // share them, each a contiguous block of the moved clumps, and hand over what they find.
   struct Collect : btDbvt::ICollide {

@@ -76,13 +76,17 @@ class Broadphase {
   // After ParticleStore::RemoveIf: drops the removed clumps' proxies (map[old] = new or -1).
   void RemoveClumps(std::span<const int> map);
 
-  // Moves the clumps listed in `changed` to their boxes (unwrapped coordinates, `boxes` indexed
-  // by clump; wrapping happens here) and hands every overlapping pair to `visit`, in the order of
+  // The new box of clump i (unwrapped coordinates; wrapping happens here), asked for the clumps
+  // listed as changed only: the caller need not hold a box per clump.
+  using BoxOf = std::function<Aabb(int i)>;
+
+  // Moves the clumps listed in `changed` to their boxes (`box_of`) and hands every overlapping
+  // pair to `visit`, in the order of
   // Bullet's traversal (the neighbour list sorts what it keeps), without collecting them: the
   // candidate pairs of a settled bed would take as much memory again as the sphere pairs made of
   // them. `ghost_margin` must not change unless every clump is listed. Returns the number of pairs.
-  std::size_t FindPairs(std::span<const Aabb> boxes, std::span<const int> changed,
-                        double ghost_margin, const std::function<void(const BodyPair&)>& visit);
+  std::size_t FindPairs(std::span<const int> changed, const BoxOf& box_of, double ghost_margin,
+                        const std::function<void(const BodyPair&)>& visit);
 
   // The pairs of the clumps listed in `moved` (ascending; is_moved[j] != 0 marks them) with any
   // clump, after moving the clumps in `changed` (a subset of `moved`) to their boxes: Bullet's
@@ -92,7 +96,7 @@ class Broadphase {
   // `moved`), and `visit(thread, pair)` is called on the thread that found the pair, so the
   // pairs are not collected: what one thread hands over is in the order of its block, and the
   // caller sorts. Dynamic tree only (SupportsQueries()).
-  std::size_t FindPairsOf(std::span<const Aabb> boxes, std::span<const int> changed,
+  std::size_t FindPairsOf(std::span<const int> changed, const BoxOf& box_of,
                           std::span<const int> moved, std::span<const char> is_moved,
                           double ghost_margin,
                           const std::function<void(int thread, const BodyPair&)>& visit);

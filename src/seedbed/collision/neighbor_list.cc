@@ -15,11 +15,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-bool Contains(const Aabb& outer, const Aabb& inner) {
-  return (outer.lo.array() <= inner.lo.array()).all() &&
-         (inner.hi.array() <= outer.hi.array()).all();
-}
-
 // World box of a geometry: its local bounds rotated (interval arithmetic, exact for the
 // axis-aligned orientations used for walls, rollers and probes); infinite where the shape is.
 Aabb GeometryBox(const geometry::Geometry& g) {
@@ -161,8 +156,45 @@ KeyView NeighborList::SphereKeys(const particles::ParticleStore& store) const {
           }};
 }
 
+NeighborList::ProxyBox NeighborList::Outward(const Aabb& box) {
+  ProxyBox out;
+  for (int i = 0; i < 3; ++i) {
+    float lo = static_cast<float>(box.lo[i]), hi = static_cast<float>(box.hi[i]);
+    if (static_cast<double>(lo) > box.lo[i])
+      lo = std::nextafter(lo, -std::numeric_limits<float>::infinity());
+    if (static_cast<double>(hi) < box.hi[i])
+      hi = std::nextafter(hi, std::numeric_limits<float>::infinity());
+    out.lo[i] = lo;
+    out.hi[i] = hi;
+  }
+  return out;
+}
+
+Aabb NeighborList::ToAabb(const ProxyBox& box) {
+  return {Vec3(box.lo[0], box.lo[1], box.lo[2]), Vec3(box.hi[0], box.hi[1], box.hi[2])};
+}
+
+bool NeighborList::Contains(const ProxyBox& outer, const Aabb& inner) {
+  for (int i = 0; i < 3; ++i) {
+    if (!(outer.lo[i] <= inner.lo[i] && inner.hi[i] <= outer.hi[i])) return false;
+  }
+  return true;
+}
+
+Aabb NeighborList::ReferenceBox(const particles::ParticleStore& store, int i) const {
+  const double half = 0.5 * options_.skin;
+  Aabb box{Vec3::Constant(kInf), Vec3::Constant(-kInf)};
+  for (int s = store.first_sphere[i]; s < store.first_sphere[i + 1]; ++s) {
+    const Vec3& c = sphere_reference_[s];
+    const double r = store.sphere_world[s].radius;
+    box.lo = box.lo.cwiseMin(c - Vec3::Constant(r + half));
+    box.hi = box.hi.cwiseMax(c + Vec3::Constant(r + half));
+  }
+  return box;
+}
+
 void NeighborList::RemoveClumps(std::span<const int> map) {
-  std::vector<Aabb> kept;
+  std::vector<ProxyBox> kept;
   for (std::size_t i = 0; i < map.size() && i < proxy_boxes_.size(); ++i) {
     if (map[i] >= 0) kept.push_back(proxy_boxes_[i]);
   }
@@ -174,31 +206,33 @@ void NeighborList::Build(const particles::ParticleStore& store,
                          std::span<const geometry::Geometry> geometries, Broadphase& broadphase,
                          const PairClassTable& classes,
                          const std::vector<std::string>& material_names) {
-  const double skin = options_.skin;
-  const double half = 0.5 * skin;
   const int n_clumps = static_cast<int>(store.NumClumps());
   const PeriodicAxis& per = broadphase.options().periodic;
   period_ = Vec3::Zero();
   if (per.Enabled()) period_[per.axis] = per.Length();
 
-  // Required boxes: union of the child spheres, enlarged by half the skin.
-  clump_boxes_.resize(n_clumps);
-#pragma omp parallel for schedule(static) if (n_clumps > 2000)
-  for (int i = 0; i < n_clumps; ++i) clump_boxes_[i] = ClumpBox(store, i, half);
+  // Every sphere's current centre becomes its reference; the required boxes (the union of the
+  // child spheres, enlarged by half the skin) are those of the reference centres.
+  sphere_reference_.resize(store.NumSpheres());
+  for (std::size_t s = 0; s < store.NumSpheres(); ++s)
+    sphere_reference_[s] = store.sphere_world[s].centre;
   // Proxies move only when the required box leaves them; the ghost margin only grows.
   const std::size_t old = proxy_boxes_.size();
   proxy_boxes_.resize(n_clumps);
   const Vec3 slack = Vec3::Constant(options_.proxy_slack);
   std::vector<int> changed;
-  double margin = ghost_margin_;
+  double margin = ghost_margin_, extent = 0;
   for (int i = 0; i < n_clumps; ++i) {
-    if (static_cast<std::size_t>(i) >= old || !Contains(proxy_boxes_[i], clump_boxes_[i])) {
-      proxy_boxes_[i] = {clump_boxes_[i].lo - slack, clump_boxes_[i].hi + slack};
+    const Aabb box = ReferenceBox(store, i);
+    if (static_cast<std::size_t>(i) >= old || !Contains(proxy_boxes_[i], box)) {
+      proxy_boxes_[i] = Outward({box.lo - slack, box.hi + slack});
       changed.push_back(i);
     }
     if (per.Enabled()) {
-      margin =
-          std::max(margin, 0.5 * (proxy_boxes_[i].hi[per.axis] - proxy_boxes_[i].lo[per.axis]));
+      const int ax = per.axis;
+      margin = std::max(margin, 0.5 * (static_cast<double>(proxy_boxes_[i].hi[ax]) -
+                                       static_cast<double>(proxy_boxes_[i].lo[ax])));
+      extent = std::max(extent, 0.5 * (box.hi[ax] - box.lo[ax]));
     }
   }
   if (margin > ghost_margin_) {
@@ -209,9 +243,6 @@ void NeighborList::Build(const particles::ParticleStore& store,
   if (per.Enabled()) {
     // Minimum image: no clump may reach two images of another, so the period must exceed twice
     // the largest reach between clump centres (two half-extents, with the skin).
-    double extent = 0;
-    for (const Aabb& b : clump_boxes_)
-      extent = std::max(extent, 0.5 * (b.hi[per.axis] - b.lo[per.axis]));
     if (per.Length() <= 4 * extent) {
       Fail("periodic length ", per.Length(), " m along ", "xyz"[per.axis],
            " is too short for these clumps: it must exceed ", 4 * extent,
@@ -219,9 +250,6 @@ void NeighborList::Build(const particles::ParticleStore& store,
     }
   }
   num_proxy_updates_ += static_cast<std::int64_t>(changed.size());
-  sphere_reference_.resize(store.NumSpheres());
-  for (std::size_t s = 0; s < store.NumSpheres(); ++s)
-    sphere_reference_[s] = store.sphere_world[s].centre;
   // Clump pairs are expanded into sphere pairs within the skin as the broadphase finds them.
   // Room for a few more pairs than last time: growing by doubling would hold three times the
   // list for a moment.
@@ -231,8 +259,9 @@ void NeighborList::Build(const particles::ParticleStore& store,
   sphere_pairs_.clear();
   sphere_pairs_.reserve(room);
   keys.reserve(room);
-  num_body_pairs_ =
-      broadphase.FindPairs(proxy_boxes_, changed, ghost_margin_, [&](const BodyPair& bp) {
+  num_body_pairs_ = broadphase.FindPairs(
+      changed, [&](int i) { return ToAabb(proxy_boxes_[i]); }, ghost_margin_,
+      [&](const BodyPair& bp) {
         AddSpherePairs(store, classes, material_names, bp, sphere_pairs_, keys);
       });
   SortByKey(sphere_pairs_, keys, sphere_ranges_, /*keep_keys=*/false);
@@ -251,7 +280,7 @@ void NeighborList::AddSpherePairs(const particles::ParticleStore& store,
   int image = bp.image_a - bp.image_b;
   if (store.id[A] > store.id[B]) std::swap(A, B), image = -image;
   const Vec3 shift = image * period_;
-  if (!clump_boxes_[A].Overlaps(clump_boxes_[B].Shifted(shift))) return;
+  if (!ReferenceBox(store, A).Overlaps(ReferenceBox(store, B).Shifted(shift))) return;
   const int cls = classes.Of(store.material[A], store.material[B]);
   if (cls < 0) MissingLaw(material_names, store.material[A], store.material[B]);
   // Distances between the reference centres (the current ones for a clump just re-referenced).
@@ -274,8 +303,7 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
                                 std::span<const int> moved) {
   const int n_clumps = static_cast<int>(store.NumClumps());
   if (!broadphase.SupportsQueries() || sphere_reference_.size() != store.NumSpheres() ||
-      clump_boxes_.size() != static_cast<std::size_t>(n_clumps) ||
-      proxy_boxes_.size() != clump_boxes_.size()) {
+      proxy_boxes_.size() != static_cast<std::size_t>(n_clumps)) {
     return false;
   }
   const double half = 0.5 * options_.skin;
@@ -299,9 +327,8 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
   for (std::size_t k = 0; k < moved.size(); ++k) {
     const int i = moved[k];
     is_moved[i] = 1;
-    clump_boxes_[i] = boxes[k];
     if (!Contains(proxy_boxes_[i], boxes[k])) {
-      proxy_boxes_[i] = {boxes[k].lo - slack, boxes[k].hi + slack};
+      proxy_boxes_[i] = Outward({boxes[k].lo - slack, boxes[k].hi + slack});
       changed.push_back(i);
     }
     for (int s = store.first_sphere[i]; s < store.first_sphere[i + 1]; ++s) {
@@ -319,16 +346,17 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
     std::exception_ptr error;
   };
   std::vector<Found> found(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
-  broadphase.FindPairsOf(proxy_boxes_, changed, moved, is_moved, ghost_margin_,
-                         [&](int t, const BodyPair& bp) {
-                           Found& f = found[static_cast<std::size_t>(t)];
-                           if (f.error) return;
-                           try {
-                             AddSpherePairs(store, classes, material_names, bp, f.pairs, f.keys);
-                           } catch (...) {
-                             f.error = std::current_exception();
-                           }
-                         });
+  broadphase.FindPairsOf(
+      changed, [&](int i) { return ToAabb(proxy_boxes_[i]); }, moved, is_moved, ghost_margin_,
+      [&](int t, const BodyPair& bp) {
+        Found& f = found[static_cast<std::size_t>(t)];
+        if (f.error) return;
+        try {
+          AddSpherePairs(store, classes, material_names, bp, f.pairs, f.keys);
+        } catch (...) {
+          f.error = std::current_exception();
+        }
+      });
   for (const Found& f : found) {
     if (f.error) std::rethrow_exception(f.error);
   }
@@ -400,13 +428,14 @@ void NeighborList::UpdateGeometryPairs(const particles::ParticleStore& store,
     const bool spans = axis < 0 || (std::isinf(gbox.lo[axis]) && std::isinf(gbox.hi[axis]));
     const double gcentre = spans ? 0 : 0.5 * (gbox.lo[axis] + gbox.hi[axis]);
     auto scan = [&](int c) {
+      const Aabb cbox = ReferenceBox(store, c);
       int image = 0;
       if (!spans) {
-        const double ccentre = 0.5 * (clump_boxes_[c].lo[axis] + clump_boxes_[c].hi[axis]);
+        const double ccentre = 0.5 * (cbox.lo[axis] + cbox.hi[axis]);
         image = static_cast<int>(std::lround((gcentre - ccentre) / period_[axis]));
       }
       const Vec3 shift = image * period_;
-      if (!gbox.Overlaps(clump_boxes_[c].Shifted(shift))) return;
+      if (!gbox.Overlaps(cbox.Shifted(shift))) return;
       const int cls = classes.Of(store.material[c], geo.material);
       if (cls < 0) MissingLaw(material_names, store.material[c], geo.material);
       for (int p = store.first_sphere[c]; p < store.first_sphere[c + 1]; ++p) {

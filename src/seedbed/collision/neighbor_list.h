@@ -141,9 +141,21 @@ class NeighborList {
                            const std::vector<std::string>& material_names,
                            std::span<const int> moved, const char* is_moved);
 
-  std::size_t num_body_pairs_ = 0;  // clump pairs of the last full build
-  std::vector<Aabb> clump_boxes_;   // spheres at their reference centres, enlarged by skin / 2
-  std::vector<Aabb> proxy_boxes_;   // what the broadphase holds
+  // A proxy box in single precision, rounded outwards, so that it still holds the box it was
+  // made from (24 bytes instead of 48).
+  struct ProxyBox {
+    float lo[3];
+    float hi[3];
+  };
+  static ProxyBox Outward(const Aabb& box);
+  static Aabb ToAabb(const ProxyBox& box);
+  static bool Contains(const ProxyBox& outer, const Aabb& inner);
+  // The box of clump i's spheres at their reference centres, enlarged by half the skin (the
+  // box a clump's pairs are found with). Computed when needed, not stored.
+  Aabb ReferenceBox(const particles::ParticleStore& store, int i) const;
+
+  std::size_t num_body_pairs_ = 0;     // clump pairs of the last full build
+  std::vector<ProxyBox> proxy_boxes_;  // what the broadphase holds (Bullet in double precision)
   double ghost_margin_ = 0;
   std::vector<SpherePair> sphere_pairs_;
   std::vector<ClassRange> sphere_ranges_;
