@@ -143,7 +143,8 @@ void BM_ForcePass(benchmark::State& state, const std::string& scene, const std::
   contact::HistoryStore sphere_history = w.sphere_history();
   contact::HistoryStore geometry_history = w.geometry_history();
   const contact::ForcePass pass(w.contact_setup().models);
-  contact::PairForces sphere_forces, geometry_forces;
+  contact::SphereForces sphere_forces;
+  contact::GeometryForces geometry_forces;
   contact::ForcePassStats stats;
   for (auto _ : state) {
     stats = pass.Run(w.store(), w.geometries(), w.neighbor_list(), w.dt(), sphere_history,
@@ -165,7 +166,8 @@ void BM_Integrate(benchmark::State& state, const std::string& scene) {
   particles::ParticleStore store = w.store();  // a copy: the loop moves it
   contact::HistoryStore sphere_history = w.sphere_history();
   contact::HistoryStore geometry_history = w.geometry_history();
-  contact::PairForces sphere_forces, geometry_forces;
+  contact::SphereForces sphere_forces;
+  contact::GeometryForces geometry_forces;
   contact::ForcePass(w.contact_setup().models)
       .Run(store, w.geometries(), w.neighbor_list(), w.dt(), sphere_history, geometry_history,
            sphere_forces, geometry_forces);

@@ -33,6 +33,7 @@ class GranularModel final : public ContactModel {
   void Evaluate(std::span<const ContactState> contacts,
                 std::span<ContactResult> results) const override;
   double ContactDuration(double r_eff, double m_eff, double speed) const override;
+  bool ReportsTorques() const override { return false; }
   std::span<const std::string_view> BranchNames() const override;
   double StoredEnergy(std::span<const ContactState> contacts) const override;
 

@@ -8,9 +8,8 @@
 
 namespace seedbed::contact {
 
-void PairForces::Resize(std::size_t n) {
-  slot.resize(n);
-  results.Reserve(n);
+ForcePass::ForcePass(std::vector<const ContactModel*> models) : models_(std::move(models)) {
+  for (const ContactModel* m : models_) extra_torques_ |= m != nullptr && m->ReportsTorques();
 }
 
 namespace {
@@ -20,7 +19,7 @@ struct Block {
   std::array<ContactResult, ForcePass::kBlock> results;
   std::array<std::int32_t, ForcePass::kBlock> index;
   std::array<Vec3, ForcePass::kBlock> arm_a;
-  std::array<Vec3, ForcePass::kBlock> arm_b;
+  std::array<Vec3, ForcePass::kBlock> arm_b;  // sphere pairs: the contact point
 };
 
 // Blocks of one class range, in order: [range.begin + k * kBlock, ...).
@@ -50,11 +49,10 @@ inline void Prefetch(const particles::ParticleStore& store, const collision::Sph
   __builtin_prefetch(&store.position[clump_b]);
 }
 
-// The contact of sphere pair p as a model sees it, and the lever arms of both clumps; false when
-// the spheres do not touch. The history pointer is left to the caller.
+// The contact of sphere pair p as a model sees it, and the contact point; false when the spheres
+// do not touch. The history pointer is left to the caller.
 inline bool SphereContact(const particles::ParticleStore& store, const collision::SpherePair& p,
-                          const Vec3& period, double dt, ContactState& s, Vec3& arm_a,
-                          Vec3& arm_b) {
+                          const Vec3& period, double dt, ContactState& s, Vec3& point) {
   const particles::SpherePose& sa = store.sphere_world[p.sphere_a];
   const particles::SpherePose& sb = store.sphere_world[p.sphere_b];
   const Vec3 shift = p.image * period;
@@ -71,9 +69,9 @@ inline bool SphereContact(const particles::ParticleStore& store, const collision
   const double inv_all = 1 / (dist_or_1 * rsum * msum);
   const Vec3 normal = dist > 0 ? Vec3(d * (inv_all * rsum * msum)) : Vec3::UnitZ();
   const double overlap = rsum - dist;
-  const Vec3 point = sa.centre + normal * (sa.radius - 0.5 * overlap);
-  arm_a = point - store.position[A];
-  arm_b = point - (store.position[B] + shift);
+  point = sa.centre + normal * (sa.radius - 0.5 * overlap);
+  const Vec3 arm_a = point - store.position[A];
+  const Vec3 arm_b = point - (store.position[B] + shift);
   const Vec3& wa = store.angular_velocity[A];
   const Vec3& wb = store.angular_velocity[B];
   s.overlap = overlap;
@@ -128,7 +126,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
                               std::span<const geometry::Geometry> geometries,
                               const collision::NeighborList& list, double dt,
                               HistoryStore& sphere_history, HistoryStore& geometry_history,
-                              PairForces& sphere_forces, PairForces& geometry_forces) const {
+                              SphereForces& sphere_forces, GeometryForces& geometry_forces) const {
   const auto& pairs = list.sphere_pairs();
   const auto& gpairs = list.geometry_pairs();
   // After a rebuild the pair indices mean other pairs: every result is written this pass, zero
@@ -143,6 +141,9 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
       geometry_generation != geometry_forces.generation || gpairs.size() != geometry_forces.size();
   if (fresh) sphere_forces.Resize(pairs.size());
   if (gfresh) geometry_forces.Resize(gpairs.size());
+  sphere_forces.period = list.Period();
+  sphere_forces.has_extra = extra_torques_;
+  if (extra_torques_) sphere_forces.extra.Reserve(pairs.size());
   // Room for every pair to start a contact in this pass.
   sphere_history.Prepare();
   geometry_history.Prepare();
@@ -177,11 +178,11 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         // ask for them a few pairs ahead.
         if (k + kPrefetch < task.end) Prefetch(store, pairs[k + kPrefetch]);
         ContactState& s = blk.states[n];
-        if (!SphereContact(store, pairs[k], period, dt, s, blk.arm_a[n], blk.arm_b[n])) {
+        if (!SphereContact(store, pairs[k], period, dt, s, blk.arm_b[n])) {
           // A pair not touching last step has no result already, unless the list is new.
           const bool was_touching = sphere_history.Active(k);
           if (was_touching) sphere_history.Reset(k);
-          if (was_touching || fresh) sphere_forces.slot[k] = PairForces::kNone;
+          if (was_touching || fresh) sphere_forces.slot[k] = SphereForces::kNone;
           continue;
         }
         s.history = sphere_history.Activate(k);
@@ -198,14 +199,9 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
       const std::uint32_t base = next_slot.fetch_add(n, std::memory_order_relaxed);
       for (int j = 0; j < n; ++j) {
         const int k = blk.index[j];
-        const Vec3& f = blk.results[j].force;
-        PairResult& out = sphere_forces.results[base + j];
-        out.force = f;
-        out.torque_a = blk.results[j].torque_a - blk.arm_a[j].cross(f);
-        out.torque_b = blk.results[j].torque_b + blk.arm_b[j].cross(f);
-        out.rolling_a = blk.results[j].rolling_a;
-        out.rolling_b = blk.results[j].rolling_b;
-        out.power = 0;
+        const ContactResult& r = blk.results[j];
+        sphere_forces.results[base + j] = {r.force, blk.arm_b[j], r.rolling_a, r.rolling_b};
+        if (extra_torques_) sphere_forces.extra[base + j] = {r.torque_a, r.torque_b};
         sphere_forces.slot[k] = base + j;
       }
       n_contacts += n;
@@ -223,7 +219,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
                              blk.arm_b[n])) {
           const bool was_touching = geometry_history.Active(k);
           if (was_touching) geometry_history.Reset(k);
-          if (was_touching || gfresh) geometry_forces.slot[k] = PairForces::kNone;
+          if (was_touching || gfresh) geometry_forces.slot[k] = GeometryForces::kNone;
           continue;
         }
         s.history = geometry_history.Activate(k);
@@ -242,12 +238,11 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         const int k = blk.index[j];
         const Vec3& f = blk.results[j].force;
         const geometry::Geometry& g = geometries[gpairs[k].geometry];
-        PairResult& out = geometry_forces.results[base + j];
+        GeometryResult& out = geometry_forces.results[base + j];
         out.force = f;
         out.torque_a = blk.results[j].torque_a - blk.arm_a[j].cross(f);
         out.torque_b = blk.results[j].torque_b + blk.arm_b[j].cross(f);
         out.rolling_a = blk.results[j].rolling_a;
-        out.rolling_b = 0;
         // The particle receives -f at the contact point, which moves with the geometry surface.
         out.power = -f.dot(g.SurfaceVelocity(g.position + blk.arm_b[j]));
         geometry_forces.slot[k] = base + j;
@@ -268,7 +263,7 @@ double ForcePass::StoredEnergy(const particles::ParticleStore& store,
   double sum = 0;
   std::vector<ContactState> states;
   states.reserve(kBlock);
-  Vec3 arm_a, arm_b;
+  Vec3 point, arm_a, arm_b;
   const Vec3 period = list.Period();
   auto flush = [&](std::uint32_t cls) {
     if (!states.empty()) sum += models_[cls]->StoredEnergy(states);
@@ -281,7 +276,7 @@ double ForcePass::StoredEnergy(const particles::ParticleStore& store,
     for (std::int32_t k = r.begin; k < r.end; ++k) {
       if (!sphere_history.Active(k)) continue;
       ContactState s;
-      if (!SphereContact(store, list.sphere_pairs()[k], period, dt, s, arm_a, arm_b)) continue;
+      if (!SphereContact(store, list.sphere_pairs()[k], period, dt, s, point)) continue;
       s.history = const_cast<double*>(sphere_history.Slots(k));
       states.push_back(s);
       if (states.size() == static_cast<std::size_t>(kBlock)) flush(r.pair_class);

@@ -3,8 +3,9 @@
 //
 // Work is split into fixed blocks of pairs; each block gathers its touching contacts into a
 // ContactState buffer, calls the class's model once, and writes the results of its touching
-// pairs (force on b, torque on a about its centre of mass, torque on b, the rolling resistance
-// on a and b) to places it takes from a shared counter, recording each pair's place. Nothing is
+// pairs (sphere pairs: the force on b, the contact point and the rolling resistance on a and b;
+// geometry pairs: also the torques and the power) to places it takes from a shared counter,
+// recording each pair's place. Nothing is
 // summed here: the per-clump sums happen afterwards in pair order, so results are the same bits
 // for any number of threads.
 //
@@ -24,34 +25,67 @@
 
 namespace seedbed::contact {
 
-// The result of one touching pair.
-struct PairResult {
-  Vec3 force;        // on side b (sphere pair) or on the geometry [N]
-  Vec3 torque_a;     // on the clump of side a / the sphere's clump, about its COM [N m]
-  Vec3 torque_b;     // on the clump of side b / on the geometry about its position
-  double rolling_a;  // rolling resistance on side a / the sphere's clump [N m]
-  double rolling_b;  // on side b (sphere pairs only; geometry is not turned by it)
-  double power;      // geometry pairs: power the geometry delivers to the particle [W]
+// The result of one touching sphere pair (64 bytes): the force on b, where it acts, and the
+// rolling resistance. The lever-arm torques, (point - x_a) x (-force) on a and
+// (point - x_b) x force on b, are formed where the forces are summed, from the clumps'
+// positions, which do not change in between (two torques would take 48 bytes per contact).
+struct SphereResult {
+  Vec3 force;        // on side b [N]
+  Vec3 point;        // contact point, in side a's image [m]
+  double rolling_a;  // rolling resistance on side a [N m]
+  double rolling_b;  // on side b
+};
+static_assert(sizeof(SphereResult) == 64);
+
+// The torques a model reports besides the lever arms (ContactResult::torque_a, torque_b), kept
+// only when one of the models can report them (ContactModel::ReportsTorques).
+struct ExtraTorques {
+  Vec3 a;  // on the clump of side a [N m]
+  Vec3 b;  // on the clump of side b
+};
+
+// The result of one touching sphere-geometry pair.
+struct GeometryResult {
+  Vec3 force;        // on the geometry [N]
+  Vec3 torque_a;     // on the sphere's clump, about its COM [N m]
+  Vec3 torque_b;     // on the geometry about its position
+  double rolling_a;  // rolling resistance on the sphere's clump [N m]
+  double power;      // power the geometry delivers to the particle [W]
 };
 
 // Results of the pairs of one list, kept for the touching pairs only (a third of the pairs of a
 // settled bed): slot[k] is the place of pair k's result, or kNone when it is not touching. The
 // places are handed out by the pass as it goes (which depends on the threads), the values never
 // depend on them, and readers go by pair index, so sums in pair order are the same bits.
-struct PairForces {
+template <class Result>
+struct PairResults {
   static constexpr std::uint32_t kNone = 0xffffffffu;
   std::vector<std::uint32_t> slot;
   // Room for every pair; the pass fills it from the front, so only the touching pairs' share of
   // it is ever resident.
-  LazyArray<PairResult> results;
+  LazyArray<Result> results;
   std::size_t size() const { return slot.size(); }
-  const PairResult* Of(std::size_t k) const {
-    return slot[k] == kNone ? nullptr : &results[slot[k]];
-  }
+  const Result* Of(std::size_t k) const { return slot[k] == kNone ? nullptr : &results[slot[k]]; }
   std::int64_t generation = -1;  // the neighbour-list build these results belong to
   // n pairs, their slots undefined until the next ForcePass::Run writes them all.
-  void Resize(std::size_t n);
+  void Resize(std::size_t n) {
+    slot.resize(n);
+    results.Reserve(n);
+  }
 };
+
+struct SphereForces : PairResults<SphereResult> {
+  Vec3 period = Vec3::Zero();  // the list's: side b's lever arm is point - (x_b + image * period)
+  // At the places of `results`, when `has_extra` (the models of the last pass can report
+  // torques besides the lever arms); else never touched.
+  LazyArray<ExtraTorques> extra;
+  bool has_extra = false;
+  const ExtraTorques* ExtraOf(std::size_t k) const {
+    return has_extra && slot[k] != kNone ? &extra[slot[k]] : nullptr;
+  }
+};
+
+using GeometryForces = PairResults<GeometryResult>;
 
 struct ForcePassStats {
   std::int64_t sphere_contacts = 0;
@@ -64,13 +98,13 @@ struct ForcePassStats {
 class ForcePass {
  public:
   // `models[c]` evaluates interaction class c.
-  explicit ForcePass(std::vector<const ContactModel*> models) : models_(std::move(models)) {}
+  explicit ForcePass(std::vector<const ContactModel*> models);
 
   ForcePassStats Run(const particles::ParticleStore& store,
                      std::span<const geometry::Geometry> geometries,
                      const collision::NeighborList& list, double dt, HistoryStore& sphere_history,
-                     HistoryStore& geometry_history, PairForces& sphere_forces,
-                     PairForces& geometry_forces) const;
+                     HistoryStore& geometry_history, SphereForces& sphere_forces,
+                     GeometryForces& geometry_forces) const;
 
   // Elastic energy stored in the touching contacts of the last Run [J] (ContactModel::
   // StoredEnergy; NaN if a model cannot tell).
@@ -83,6 +117,7 @@ class ForcePass {
 
  private:
   std::vector<const ContactModel*> models_;
+  bool extra_torques_ = false;  // some model can report torques besides the lever arms
 };
 
 }  // namespace seedbed::contact

@@ -27,7 +27,7 @@
 namespace seedbed::contact {
 
 // Bumped whenever this header (or anything a plugin sees) changes incompatibly.
-inline constexpr int kPluginApiVersion = 3;
+inline constexpr int kPluginApiVersion = 4;
 
 // Elastic and inertial properties of one body's material (SPEC section 2).
 struct Material {
@@ -123,6 +123,9 @@ class ContactModel {
   // Duration of a head-on elastic impact at `speed` [m/s] between bodies of R* = r_eff [m] and
   // m* = m_eff [kg], used to check the time step against the contact time.
   virtual double ContactDuration(double r_eff, double m_eff, double speed) const = 0;
+  // Whether ContactResult::torque_a, torque_b can be non-zero. A model that always reports zero
+  // says false, and the engine then keeps no room for them (48 bytes per contact).
+  virtual bool ReportsTorques() const { return true; }
   // Names of the force-law branches reported in ContactResult::branch.
   virtual std::span<const std::string_view> BranchNames() const { return {}; }
   // Elastic energy stored in these contacts [J]: what their springs would give back if the

@@ -25,8 +25,8 @@ struct ClumpBlock {
 void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
               std::span<const std::array<std::int32_t, 2>> runs,
               std::span<const collision::GeometryPair> gpairs,
-              const contact::PairForces& sphere_forces, const contact::PairForces& geometry_forces,
-              particles::ParticleStore& store) {
+              const contact::SphereForces& sphere_forces,
+              const contact::GeometryForces& geometry_forces, particles::ParticleStore& store) {
   for (int i = lo; i < hi; ++i) {
     store.force[i].setZero();
     store.torque[i].setZero();
@@ -48,18 +48,32 @@ void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
       Vec3 t = own_a ? store.torque[a] : Vec3::Zero();
       double r = own_a ? store.rolling[a] : 0;
       for (; k < n && store.sphere_clump[pairs[k].sphere_a] == a; ++k) {
-        // A pair without a result (not touching) adds nothing.
-        const contact::PairResult* res = sphere_forces.Of(k);
+        // A pair without a result (not touching) adds nothing. The lever arms are those of the
+        // force pass (the positions have not moved since), and only the thread's own clumps'
+        // positions are read, before it moves them.
+        const contact::SphereResult* res = sphere_forces.Of(k);
         if (!res) continue;
+        const contact::ExtraTorques* extra = sphere_forces.ExtraOf(k);
         if (own_a) {
+          const Vec3 arm_a = res->point - store.position[a];
           f -= res->force;
-          t += res->torque_a;
+          if (extra) {
+            t += Vec3(extra->a - arm_a.cross(res->force));
+          } else {
+            t -= arm_a.cross(res->force);
+          }
           r += res->rolling_a;
         }
         const std::int32_t b = store.sphere_clump[pairs[k].sphere_b];
         if (block.Has(b)) {
+          const Vec3 arm_b =
+              res->point - (store.position[b] + pairs[k].image * sphere_forces.period);
           store.force[b] += res->force;
-          store.torque[b] += res->torque_b;
+          if (extra) {
+            store.torque[b] += Vec3(extra->b + arm_b.cross(res->force));
+          } else {
+            store.torque[b] += arm_b.cross(res->force);
+          }
           store.rolling[b] += res->rolling_b;
         }
       }
@@ -73,7 +87,7 @@ void SumPairs(int lo, int hi, std::span<const collision::SpherePair> pairs,
   for (std::size_t g = 0; g < gpairs.size(); ++g) {
     const std::int32_t c = gpairs[g].clump;
     if (!block.Has(c)) continue;
-    const contact::PairResult* res = geometry_forces.Of(g);
+    const contact::GeometryResult* res = geometry_forces.Of(g);
     if (!res) continue;
     store.force[c] -= res->force;
     store.torque[c] += res->torque_a;
@@ -196,8 +210,8 @@ inline void IntegrateClump(int i, const Vec3& gravity, double dt, particles::Par
 
 AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
                            std::span<const collision::GeometryPair> gpairs,
-                           const contact::PairForces& sphere_forces,
-                           const contact::PairForces& geometry_forces, const Vec3& gravity,
+                           const contact::SphereForces& sphere_forces,
+                           const contact::GeometryForces& geometry_forces, const Vec3& gravity,
                            double dt, const AdvanceChecks& checks, particles::ParticleStore& store,
                            PairRuns* runs) {
   const int n = static_cast<int>(store.NumClumps());

@@ -56,8 +56,8 @@ struct PairRuns {
 // sums are the same bits either way.
 AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
                            std::span<const collision::GeometryPair> gpairs,
-                           const contact::PairForces& sphere_forces,
-                           const contact::PairForces& geometry_forces, const Vec3& gravity,
+                           const contact::SphereForces& sphere_forces,
+                           const contact::GeometryForces& geometry_forces, const Vec3& gravity,
                            double dt, const AdvanceChecks& checks, particles::ParticleStore& store,
                            PairRuns* runs = nullptr);
 

@@ -246,7 +246,7 @@ void World::Step() {
   const auto& gpairs = list_.geometry_pairs();
   double power = 0;
   for (std::size_t k = 0; k < gpairs.size(); ++k) {
-    const contact::PairResult* res = geometry_forces_.Of(k);
+    const contact::GeometryResult* res = geometry_forces_.Of(k);
     if (!res) continue;
     geometry::Wrench& w = geometries_[gpairs[k].geometry].wrench;
     w.force += res->force;
@@ -286,7 +286,7 @@ std::vector<char> World::SupportedClumps() const {
   const auto& gpairs = list_.geometry_pairs();
   if (geometry_forces_.size() == gpairs.size()) {
     for (std::size_t k = 0; k < gpairs.size(); ++k) {
-      const contact::PairResult* res = geometry_forces_.Of(k);
+      const contact::GeometryResult* res = geometry_forces_.Of(k);
       if (!res || res->force.squaredNorm() == 0) continue;
       const geometry::Geometry& g = geometries_[gpairs[k].geometry];
       const bool rests = g.velocity.squaredNorm() == 0 && g.motion.spin.squaredNorm() == 0;
@@ -305,7 +305,7 @@ std::vector<char> World::SupportedClumps() const {
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const int a = store_.sphere_clump[pairs[k].sphere_a];
       const int b = store_.sphere_clump[pairs[k].sphere_b];
-      const contact::PairResult* res = sphere_forces_.Of(k);
+      const contact::SphereResult* res = sphere_forces_.Of(k);
       if (!res || res->force.squaredNorm() == 0 || carried[a] || carried[b]) continue;
       const int ra = find(a), rb = find(b);
       if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);

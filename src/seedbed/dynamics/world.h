@@ -163,8 +163,8 @@ class World {
   contact::HistoryStore sphere_history_;
   contact::HistoryStore geometry_history_;
   contact::ForcePass force_pass_;
-  contact::PairForces sphere_forces_;
-  contact::PairForces geometry_forces_;
+  contact::SphereForces sphere_forces_;
+  contact::GeometryForces geometry_forces_;
   PairRuns pair_runs_;  // which pairs each thread sums (AdvanceClumps)
   contact::ForcePassStats stats_;
   StageTimes times_;

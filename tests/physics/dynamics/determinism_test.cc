@@ -101,13 +101,13 @@ TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
   const Vec3 period = w.neighbor_list().Period();
   const contact::ForcePass pass(w.contact_setup().models);
   const int saved = omp_get_max_threads();
-  std::vector<contact::PairForces> forces(2);
+  std::vector<contact::SphereForces> forces(2);
   std::int64_t contacts = 0;
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     // Copies: the pass updates the histories.
     contact::HistoryStore sh = w.sphere_history(), gh = w.geometry_history();
-    contact::PairForces geometry;
+    contact::GeometryForces geometry;
     contacts = pass.Run(w.store(), w.geometries(), w.neighbor_list(), w.dt(), sh, gh,
                         forces[threads - 1], geometry)
                    .sphere_contacts;
@@ -121,8 +121,8 @@ TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
     const auto& a = s.sphere_world[pairs[k].sphere_a];
     const auto& b = s.sphere_world[pairs[k].sphere_b];
     const double d = (b.centre + pairs[k].image * period - a.centre).norm();
-    const contact::PairResult* one = forces[0].Of(k);
-    const contact::PairResult* two = forces[1].Of(k);
+    const contact::SphereResult* one = forces[0].Of(k);
+    const contact::SphereResult* two = forces[1].Of(k);
     ASSERT_EQ(one != nullptr, d < a.radius + b.radius) << "pair " << k;
     ASSERT_EQ(one != nullptr, two != nullptr) << "pair " << k;
     if (!one) continue;
@@ -131,7 +131,7 @@ TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
     ASSERT_LT(slot, static_cast<std::uint32_t>(contacts));
     EXPECT_FALSE(used[slot]) << "two pairs share place " << slot;
     used[slot] = 1;
-    EXPECT_EQ(std::memcmp(one, two, sizeof(contact::PairResult)), 0) << "pair " << k;
+    EXPECT_EQ(std::memcmp(one, two, sizeof(contact::SphereResult)), 0) << "pair " << k;
   }
   EXPECT_EQ(with_result, contacts);
 
@@ -141,7 +141,7 @@ TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
   lifted.position[c].z() += 1.0;
   lifted.UpdateSphereWorld();
   contact::HistoryStore sh = w.sphere_history(), gh = w.geometry_history();
-  contact::PairForces geometry;
+  contact::GeometryForces geometry;
   pass.Run(s, w.geometries(), w.neighbor_list(), w.dt(), sh, gh, forces[0], geometry);
   pass.Run(lifted, w.geometries(), w.neighbor_list(), w.dt(), sh, gh, forces[0], geometry);
   int checked = 0;
