@@ -157,6 +157,44 @@ TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
 // Above 1000 clumps the dynamics stage runs on the threads, each summing only the runs of pairs
 // of its own clumps (found again after each rebuild): the same bits as one thread's walk
 // through every pair.
+// Sphere pair results keep the contact point, and the lever-arm torques are formed where the
+// forces are summed; a model that reports torques besides them has them kept beside the
+// results. With no such torques both ways give the same bits.
+TEST(Determinism, LeverArmsFormedAtTheSumsGiveTheSameBitsWithAndWithoutExtraTorques) {
+  auto with = MakeBed();
+  auto without = MakeBed();
+  without->model.reports_torques = false;
+  with->world->Run(3000);
+  without->world->Run(3000);
+  ASSERT_GT(with->world->last_stats().sphere_contacts, 100) << "the bed must be in contact";
+  EXPECT_TRUE(SameBits(with->world->store(), without->world->store()));
+  // The clumps do turn: the lever arms of the friction forces are in the sums.
+  double spin = 0;
+  for (const Vec3& l : with->world->store().angular_momentum) spin += l.norm();
+  EXPECT_GT(spin, 0);
+}
+
+TEST(Determinism, ExtraTorquesOfAModelReachBothClumps) {
+  // Two spheres touching head-on along x: the normal force has no lever arm, so the only torques
+  // are the model's, +tau on a and -tau on b, and L changes by exactly tau dt per step.
+  SpringDashpot model;
+  model.kn = 1e3;
+  model.extra_torque = Vec3(0, 0, 2e-6);
+  dynamics::WorldOptions o = testing::BoxOptions(1e-5, Vec3::Constant(-1), Vec3::Constant(1));
+  o.gravity = Vec3::Zero();
+  dynamics::World world(o, testing::SingleMaterialSetup(&model));
+  world.AddClump(testing::SphereSpec(Vec3(0, 0, 0), 0.005));
+  world.AddClump(testing::SphereSpec(Vec3(0.0099, 0, 0), 0.005));
+  const int steps = 10;
+  world.Run(steps);
+  const auto& s = world.store();
+  const int a = s.id[0] < s.id[1] ? 0 : 1;  // side a has the lower id
+  const double expected = steps * 1e-5 * 2e-6;
+  EXPECT_NEAR(s.angular_momentum[a].z(), expected, 1e-6 * expected);
+  EXPECT_NEAR(s.angular_momentum[1 - a].z(), -expected, 1e-6 * expected);
+  EXPECT_NEAR(s.angular_momentum[a].head<2>().norm(), 0, 1e-30);
+}
+
 TEST(Determinism, ThreadsSummingTheirOwnPairRunsGiveTheBitsOfOneThread) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
