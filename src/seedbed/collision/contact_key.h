@@ -81,4 +81,24 @@ class KeyView {
   Fn fn_;
 };
 
+// An array kept entry for entry beside the sphere pair list (the contact history), taken along
+// as NeighborList::BuildPartial rearranges the list in place, so it need not be set aside and
+// looked up again by key. The calls come in this order: Dropped for every old pair that is not
+// kept (ascending k, so ascending keys), and SetAside with the key of each one Dropped asked
+// for; Move for each kept pair moved to the front (to < from, ascending); Resize to the new
+// size; then from the back, Move for kept pairs (to > from) and Fresh for the new pairs
+// (descending keys); Done last.
+class PairFollower {
+ public:
+  virtual ~PairFollower() = default;
+  // Old pair k is dropped; true asks for its key (SetAside follows).
+  virtual bool Dropped(std::size_t k) = 0;
+  virtual void SetAside(const PairKey& key) = 0;
+  virtual void Move(std::size_t from, std::size_t to) = 0;
+  virtual void Resize(std::size_t n) = 0;
+  // Entry `to` is the new pair of `key`, which may be one Dropped (its clumps moved).
+  virtual void Fresh(std::size_t to, const PairKey& key) = 0;
+  virtual void Done() = 0;
+};
+
 }  // namespace seedbed::collision

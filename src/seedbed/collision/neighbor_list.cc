@@ -87,15 +87,22 @@ void SortByKey(std::vector<Pair>& pairs, std::vector<PairKey>& keys,
 // `fresh` (sorted, no key of a kept pair among them): the sorted list a full sort would give.
 // In place, so the list is never held twice: the kept pairs are moved to the front (keep(k) is
 // asked before entry k is overwritten), and the merge fills the result from the back. `keys`
-// are the stored keys of `pairs`, or null when key_of(pair) computes them.
+// are the stored keys of `pairs`, or null when key_of(pair) computes them. A `follower` (may be
+// null) is told every move (PairFollower).
 template <class Pair, class Keep, class KeyOf>
 void MergeKept(std::vector<Pair>& pairs, std::vector<PairKey>* keys, const Keep& keep,
                const KeyOf& key_of, const std::vector<Pair>& fresh,
-               const std::vector<PairKey>& fresh_keys) {
+               const std::vector<PairKey>& fresh_keys, PairFollower* follower = nullptr) {
   const std::size_t na = pairs.size(), nb = fresh.size();
   std::size_t kept = 0;
   for (std::size_t k = 0; k < na; ++k) {
-    if (!keep(k)) continue;
+    if (!keep(k)) {
+      if (follower && follower->Dropped(k)) {
+        follower->SetAside(keys ? (*keys)[k] : key_of(pairs[k]));
+      }
+      continue;
+    }
+    if (follower && kept != k) follower->Move(k, kept);
     pairs[kept] = pairs[k];
     if (keys) (*keys)[kept] = (*keys)[k];
     ++kept;
@@ -108,19 +115,23 @@ void MergeKept(std::vector<Pair>& pairs, std::vector<PairKey>* keys, const Keep&
   }
   pairs.resize(n);
   if (keys) keys->resize(n);
+  if (follower) follower->Resize(n);
   std::size_t a = kept, b = nb, out = n;
   while (b > 0) {
     --out;
     if (a > 0 && fresh_keys[b - 1] < (keys ? (*keys)[a - 1] : key_of(pairs[a - 1]))) {
       --a;
+      if (follower) follower->Move(a, out);
       pairs[out] = pairs[a];
       if (keys) (*keys)[out] = (*keys)[a];
     } else {
       --b;
+      if (follower) follower->Fresh(out, fresh_keys[b]);
       pairs[out] = fresh[b];
       if (keys) (*keys)[out] = fresh_keys[b];
     }
   }
+  if (follower) follower->Done();
 }
 
 [[noreturn]] void MissingLaw(const std::vector<std::string>& names, int m1, int m2) {
@@ -300,7 +311,7 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
                                 std::span<const geometry::Geometry> geometries,
                                 Broadphase& broadphase, const PairClassTable& classes,
                                 const std::vector<std::string>& material_names,
-                                std::span<const int> moved) {
+                                std::span<const int> moved, PairFollower* follower) {
   const int n_clumps = static_cast<int>(store.NumClumps());
   if (!broadphase.SupportsQueries() || sphere_reference_.size() != store.NumSpheres() ||
       proxy_boxes_.size() != static_cast<std::size_t>(n_clumps)) {
@@ -380,7 +391,8 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
         return !is_moved[store.sphere_clump[sphere_pairs_[k].sphere_a]] &&
                !is_moved[store.sphere_clump[sphere_pairs_[k].sphere_b]];
       },
-      [&](const SpherePair& p) { return KeyOf(store, class_of(p), p); }, fresh, fresh_keys);
+      [&](const SpherePair& p) { return KeyOf(store, class_of(p), p); }, fresh, fresh_keys,
+      follower);
   MakeRanges(
       sphere_pairs_.size(), [&](std::size_t k) { return class_of(sphere_pairs_[k]); },
       sphere_ranges_);

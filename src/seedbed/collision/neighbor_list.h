@@ -85,11 +85,12 @@ class NeighborList {
   // list may also hold pairs a full build would not (they touch no sooner than those), so the
   // forces are the same bits. Then the sphere-geometry pairs are rebuilt. Returns false, having
   // changed nothing, when only Build() will do (sweep-and-prune, no Build() yet, or a clump
-  // grown past the periodic ghosts' margin).
+  // grown past the periodic ghosts' margin). A `follower` is taken along the rearranged sphere
+  // pairs (not when false is returned).
   bool BuildPartial(const particles::ParticleStore& store,
                     std::span<const geometry::Geometry> geometries, Broadphase& broadphase,
                     const PairClassTable& classes, const std::vector<std::string>& material_names,
-                    std::span<const int> moved);
+                    std::span<const int> moved, PairFollower* follower = nullptr);
   // Rebuilds the sphere-geometry pairs only (after a geometry moved); the clumps must be the
   // same as at the last Build(). The pairs of the geometries that have not moved since the last
   // geometry build are kept (a scan would find the same ones).

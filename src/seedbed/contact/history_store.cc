@@ -217,4 +217,36 @@ void HistoryStore::Restore(Entries entries) {
   pending_ = std::move(entries);
 }
 
+bool HistoryStore::Follower::Dropped(std::size_t k) {
+  const std::uint32_t place = h_.slot_[k];
+  if (place == kNone) return false;
+  aside_places_.push_back(place);
+  return true;
+}
+
+void HistoryStore::Follower::Resize(std::size_t n) {
+  if (n > h_.slot_.capacity()) h_.slot_.reserve(n + n / 8);  // as the list grows
+  h_.slot_.resize(n);
+  next_ = aside_keys_.size();
+}
+
+void HistoryStore::Follower::Fresh(std::size_t to, const collision::PairKey& key) {
+  // The new pairs come in descending key order: the entries set aside are walked from the back,
+  // and those with larger keys than this one have no pair any more.
+  while (next_ > 0 && key < aside_keys_[next_ - 1]) --next_;
+  if (next_ > 0 && aside_keys_[next_ - 1] == key) {
+    h_.slot_[to] = aside_places_[--next_];
+    ++matched_;
+  } else {
+    h_.slot_[to] = kNone;
+  }
+}
+
+void HistoryStore::Follower::Done() {
+  if (aside_keys_.size() != aside_places_.size()) {
+    throw InternalError("HistoryStore::Follower: a dropped entry's key is missing");
+  }
+  h_.active_ -= static_cast<std::int64_t>(aside_keys_.size() - matched_);
+}
+
 }  // namespace seedbed::contact

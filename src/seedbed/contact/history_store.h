@@ -17,6 +17,11 @@
 // that ended are given up at the next rebuild, or by Prepare() when they outnumber the active
 // entries.
 //
+// A partial rebuild, which rearranges the list in place, takes the store along instead
+// (Follower): the entries move with their pairs, only the active entries of the pairs it drops
+// are set aside (their places and keys) for the new pairs to find, and the values stay where
+// they are.
+//
 // Checkpoints carry only active entries (ActiveEntries()); Restore() hands them back, Detach()
 // sets them aside with the active ones, and the next Remap() places them.
 #pragma once
@@ -52,6 +57,13 @@ class HistoryStore {
   // keys; those whose key is absent from `keys` are dropped (they were separated by more than
   // the skin, so they cannot be touching).
   void Remap(const collision::KeyView& keys);
+
+  // Whether a Follower can take the store along a rebuild of its list of `list_size` pairs:
+  // it mirrors that list and has no restored entries waiting.
+  bool CanFollow(std::size_t list_size) const {
+    return pending_.keys.empty() && slot_.size() == list_size;
+  }
+  class Follower;
 
   // Before a force pass (one thread): room for every entry to start a contact in the pass, and
   // the places of ended contacts given up when they outnumber the active entries.
@@ -95,6 +107,26 @@ class HistoryStore {
   std::atomic<std::uint32_t> used_{0};   // places handed out
   std::atomic<std::int64_t> active_{0};  // active entries
   Entries pending_;                      // set aside by Detach or Restore, placed by Remap
+};
+
+// Takes a store (CanFollow) along NeighborList::BuildPartial. The active entries of dropped
+// pairs whose key is not among the new pairs end; their places are given up by Prepare().
+class HistoryStore::Follower final : public collision::PairFollower {
+ public:
+  explicit Follower(HistoryStore& store) : h_(store) {}
+  bool Dropped(std::size_t k) override;
+  void SetAside(const collision::PairKey& key) override { aside_keys_.push_back(key); }
+  void Move(std::size_t from, std::size_t to) override { h_.slot_[to] = h_.slot_[from]; }
+  void Resize(std::size_t n) override;
+  void Fresh(std::size_t to, const collision::PairKey& key) override;
+  void Done() override;
+
+ private:
+  HistoryStore& h_;
+  std::vector<collision::PairKey> aside_keys_;  // of the dropped active entries, ascending
+  std::vector<std::uint32_t> aside_places_;
+  std::size_t next_ = 0;  // aside entries below next_ may still be found
+  std::size_t matched_ = 0;
 };
 
 }  // namespace seedbed::contact

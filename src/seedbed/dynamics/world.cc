@@ -190,23 +190,27 @@ void World::Rebuild(collision::NeighborList::Rebuild kind) {
   spheres_moved_ = false;
   std::vector<std::string> names;
   for (const auto& m : setup_.materials) names.push_back(m.name);
-  // The histories set their active entries aside while the lists are rebuilt.
+  // The histories set their active entries aside while the lists are rebuilt, except that a
+  // partial rebuild takes the sphere history along (HistoryStore::Follower).
   geometry_history_.Detach(list_.geometry_keys());
   if (kind == collision::NeighborList::Rebuild::kFull) {
-    sphere_history_.Detach(list_.SphereKeys(store_));
+    const bool follow = sphere_history_.CanFollow(list_.sphere_pairs().size());
+    if (!follow) sphere_history_.Detach(list_.SphereKeys(store_));
     bool partial = false;
     if (options_.partial_rebuild && !topology_changed_) {
       const std::vector<int> moved = MovedClumps();
       if (4 * moved.size() <= store_.NumClumps()) {
-        partial =
-            list_.BuildPartial(store_, geometries_, *broadphase_, setup_.classes, names, moved);
+        contact::HistoryStore::Follower follower(sphere_history_);
+        partial = list_.BuildPartial(store_, geometries_, *broadphase_, setup_.classes, names,
+                                     moved, follow ? &follower : nullptr);
       }
     }
     if (!partial) {
+      if (follow) sphere_history_.Detach(list_.SphereKeys(store_));
       broadphase_->SyncBodies(store_);
       list_.Build(store_, geometries_, *broadphase_, setup_.classes, names);
     }
-    sphere_history_.Remap(list_.SphereKeys(store_));
+    if (!partial || !follow) sphere_history_.Remap(list_.SphereKeys(store_));
   } else {
     list_.BuildGeometry(store_, geometries_, setup_.classes, names);
   }
