@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <memory>
 
 #include "seedbed/core/error.h"
 
@@ -133,6 +134,66 @@ void MergeKept(std::vector<Pair>& pairs, std::vector<PairKey>* keys, const Keep&
   }
   if (follower) follower->Done();
 }
+
+}  // namespace
+
+// Pairs in blocks of a fixed size: collecting an unknown number of them never holds them twice
+// (a growing vector copies them over), and the blocks are freed as they are read.
+class PairBlocks {
+ public:
+  void push_back(const SpherePair& p) {
+    if (blocks_.empty() || fill_ == kBlockPairs) {
+      blocks_.push_back(std::make_unique_for_overwrite<SpherePair[]>(kBlockPairs));
+      fill_ = 0;
+    }
+    blocks_.back()[fill_++] = p;
+    ++size_;
+  }
+  std::size_t size() const { return size_; }
+  template <class Visit>
+  void ForEach(const Visit& visit) const {
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      const std::size_t n = b + 1 < blocks_.size() ? kBlockPairs : fill_;
+      for (std::size_t i = 0; i < n; ++i) visit(blocks_[b][i]);
+    }
+  }
+  // ForEach, freeing each block once it has been visited.
+  template <class Visit>
+  void Drain(const Visit& visit) {
+    ForEachBlock(visit);
+    blocks_.clear();
+    fill_ = size_ = 0;
+  }
+
+ private:
+  template <class Visit>
+  void ForEachBlock(const Visit& visit) {
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      const std::size_t n = b + 1 < blocks_.size() ? kBlockPairs : fill_;
+      for (std::size_t i = 0; i < n; ++i) visit(blocks_[b][i]);
+      blocks_[b].reset();
+    }
+  }
+  static constexpr std::size_t kBlockPairs = 4096;
+  std::vector<std::unique_ptr<SpherePair[]>> blocks_;
+  std::size_t fill_ = 0;
+  std::size_t size_ = 0;
+};
+
+namespace {
+
+// Whether the key order of sphere pairs is the order of (class, sphere a, sphere b): the clumps'
+// ids increase with their index (as they do unless a caller renumbers them), so a sphere's key
+// (its clump's id, its place in the clump) increases with the sphere's index.
+bool KeyOrderIsIndexOrder(const particles::ParticleStore& store) {
+  for (std::size_t i = 1; i < store.NumClumps(); ++i) {
+    if (!(store.id[i - 1] < store.id[i])) return false;
+  }
+  return store.NumSpheres() < (std::size_t{1} << 31);
+}
+
+// At most this many interaction classes among the sphere pairs are sorted by counting.
+constexpr std::size_t kMaxCountedClasses = 8;
 
 [[noreturn]] void MissingLaw(const std::vector<std::string>& names, int m1, int m2) {
   Fail("no contact law for materials '", names.at(m1), "' and '", names.at(m2),
@@ -262,30 +323,104 @@ void NeighborList::Build(const particles::ParticleStore& store,
   }
   num_proxy_updates_ += static_cast<std::int64_t>(changed.size());
   // Clump pairs are expanded into sphere pairs within the skin as the broadphase finds them.
-  // Room for a few more pairs than last time: growing by doubling would hold three times the
-  // list for a moment.
-  const std::size_t room = sphere_pairs_.size() + sphere_pairs_.size() / 8 + 1024;
-  // The keys are needed for the sort only.
-  std::vector<PairKey> keys;
-  sphere_pairs_.clear();
-  sphere_pairs_.reserve(room);
-  keys.reserve(room);
-  num_body_pairs_ = broadphase.FindPairs(
-      changed, [&](int i) { return ToAabb(proxy_boxes_[i]); }, ghost_margin_,
-      [&](const BodyPair& bp) {
-        AddSpherePairs(store, classes, material_names, bp, sphere_pairs_, keys);
-      });
-  SortByKey(sphere_pairs_, keys, sphere_ranges_, /*keep_keys=*/false);
+  // The old list goes first (the history has set its entries aside).
+  std::vector<SpherePair>().swap(sphere_pairs_);
+  if (KeyOrderIsIndexOrder(store)) {
+    // Sorted without keys: by counting into (class, sphere a) buckets, then by sphere b.
+    PairBlocks found;
+    num_body_pairs_ = broadphase.FindPairs(
+        changed, [&](int i) { return ToAabb(proxy_boxes_[i]); }, ghost_margin_,
+        [&](const BodyPair& bp) {
+          AddSpherePairs(store, classes, material_names, bp,
+                         [&](const SpherePair& p, std::uint32_t) { found.push_back(p); });
+        });
+    if (SortByIndex(store, classes, found)) {
+      ++num_builds_;
+      geometry_reference_.clear();  // every clump has new boxes: scan every geometry
+      UpdateGeometryPairs(store, geometries, classes, material_names, {}, nullptr);
+      return;
+    }
+    // Too many classes to count into: by key.
+    std::vector<PairKey> keys;
+    keys.reserve(found.size());
+    sphere_pairs_.reserve(found.size());
+    found.Drain([&](const SpherePair& p) {
+      sphere_pairs_.push_back(p);
+      keys.push_back(KeyOf(store, ClassOf(store, classes, p), p));
+    });
+    SortByKey(sphere_pairs_, keys, sphere_ranges_, /*keep_keys=*/false);
+  } else {
+    // The keys are needed for the sort only.
+    std::vector<PairKey> keys;
+    num_body_pairs_ = broadphase.FindPairs(
+        changed, [&](int i) { return ToAabb(proxy_boxes_[i]); }, ghost_margin_,
+        [&](const BodyPair& bp) {
+          AddSpherePairs(store, classes, material_names, bp,
+                         [&](const SpherePair& p, std::uint32_t cls) {
+                           sphere_pairs_.push_back(p);
+                           keys.push_back(KeyOf(store, cls, p));
+                         });
+        });
+    SortByKey(sphere_pairs_, keys, sphere_ranges_, /*keep_keys=*/false);
+  }
   ++num_builds_;
   geometry_reference_.clear();  // every clump has new boxes: scan every geometry
   UpdateGeometryPairs(store, geometries, classes, material_names, {}, nullptr);
 }
 
+std::uint32_t NeighborList::ClassOf(const particles::ParticleStore& store,
+                                    const PairClassTable& classes, const SpherePair& p) {
+  return static_cast<std::uint32_t>(classes.Of(store.material[store.sphere_clump[p.sphere_a]],
+                                               store.material[store.sphere_clump[p.sphere_b]]));
+}
+
+bool NeighborList::SortByIndex(const particles::ParticleStore& store, const PairClassTable& classes,
+                               PairBlocks& found) {
+  // The classes present, numbered in ascending order.
+  std::vector<std::int32_t> counted(classes.cls.size(), -1);
+  found.ForEach([&](const SpherePair& p) { counted[ClassOf(store, classes, p)] = 0; });
+  std::size_t nc = 0;
+  for (auto& c : counted) {
+    if (c == 0) c = static_cast<std::int32_t>(nc++);
+  }
+  if (nc > kMaxCountedClasses) return false;
+  const std::size_t ns = store.NumSpheres();
+  auto bucket = [&](const SpherePair& p) {
+    return static_cast<std::size_t>(counted[ClassOf(store, classes, p)]) * ns +
+           static_cast<std::size_t>(p.sphere_a);
+  };
+  // end[j] counts bucket j, then becomes where it starts, and after the scatter where it ends.
+  std::vector<std::uint32_t> end(nc * ns + 1, 0);
+  found.ForEach([&](const SpherePair& p) { ++end[bucket(p) + 1]; });
+  for (std::size_t j = 1; j < end.size(); ++j) end[j] += end[j - 1];
+  const std::size_t n = found.size();
+  sphere_pairs_.reserve(n + n / 8);  // room for the partial builds to come
+  sphere_pairs_.resize(n);
+  found.Drain([&](const SpherePair& p) { sphere_pairs_[end[bucket(p)]++] = p; });
+  // Within a bucket (one sphere a, a few pairs) by sphere b.
+  std::size_t lo = 0;
+  for (std::size_t j = 0; j + 1 < end.size(); ++j) {
+    const std::size_t hi = end[j];
+    for (std::size_t i = lo + 1; i < hi; ++i) {
+      const SpherePair p = sphere_pairs_[i];
+      std::size_t k = i;
+      for (; k > lo && p.sphere_b < sphere_pairs_[k - 1].sphere_b; --k) {
+        sphere_pairs_[k] = sphere_pairs_[k - 1];
+      }
+      sphere_pairs_[k] = p;
+    }
+    lo = hi;
+  }
+  MakeRanges(
+      n, [&](std::size_t k) { return ClassOf(store, classes, sphere_pairs_[k]); }, sphere_ranges_);
+  return true;
+}
+
+template <class Add>
 void NeighborList::AddSpherePairs(const particles::ParticleStore& store,
                                   const PairClassTable& classes,
                                   const std::vector<std::string>& material_names,
-                                  const BodyPair& bp, std::vector<SpherePair>& pairs,
-                                  std::vector<PairKey>& keys) const {
+                                  const BodyPair& bp, const Add& add) const {
   const double skin = options_.skin;
   int A = bp.a, B = bp.b;
   int image = bp.image_a - bp.image_b;
@@ -301,8 +436,7 @@ void NeighborList::AddSpherePairs(const particles::ParticleStore& store,
     for (int q = store.first_sphere[B]; q < store.first_sphere[B + 1]; ++q) {
       const double reach = rp + store.sphere_radius[q] + skin;
       if ((sphere_reference_[q] + shift - cp).squaredNorm() >= reach * reach) continue;
-      pairs.push_back({p, q, image});
-      keys.push_back(KeyOf(store, static_cast<std::uint32_t>(cls), pairs.back()));
+      add(SpherePair{p, q, image}, static_cast<std::uint32_t>(cls));
     }
   }
 }
@@ -363,7 +497,11 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
         Found& f = found[static_cast<std::size_t>(t)];
         if (f.error) return;
         try {
-          AddSpherePairs(store, classes, material_names, bp, f.pairs, f.keys);
+          AddSpherePairs(store, classes, material_names, bp,
+                         [&](const SpherePair& p, std::uint32_t cls) {
+                           f.pairs.push_back(p);
+                           f.keys.push_back(KeyOf(store, cls, p));
+                         });
         } catch (...) {
           f.error = std::current_exception();
         }
@@ -381,10 +519,7 @@ bool NeighborList::BuildPartial(const particles::ParticleStore& store,
   }
   std::vector<ClassRange> unused;
   SortByKey(fresh, fresh_keys, unused);
-  auto class_of = [&](const SpherePair& p) {
-    return static_cast<std::uint32_t>(classes.Of(store.material[store.sphere_clump[p.sphere_a]],
-                                                 store.material[store.sphere_clump[p.sphere_b]]));
-  };
+  auto class_of = [&](const SpherePair& p) { return ClassOf(store, classes, p); };
   MergeKept(
       sphere_pairs_, nullptr,
       [&](std::size_t k) {

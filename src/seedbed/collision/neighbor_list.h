@@ -62,6 +62,8 @@ struct PairClassTable {
   std::int32_t Of(int m1, int m2) const { return cls[m1 * num_materials + m2]; }
 };
 
+class PairBlocks;  // sphere pairs collected in blocks (neighbor_list.cc)
+
 class NeighborList {
  public:
   struct Options {
@@ -128,10 +130,20 @@ class NeighborList {
  private:
   Options options_;
   Vec3 period_ = Vec3::Zero();
-  // The sphere pairs of clump pair bp within the skin, from the reference centres.
+  // The sphere pairs of clump pair bp within the skin, from the reference centres, each handed
+  // to add(pair, class).
+  template <class Add>
   void AddSpherePairs(const particles::ParticleStore& store, const PairClassTable& classes,
                       const std::vector<std::string>& material_names, const BodyPair& bp,
-                      std::vector<SpherePair>& pairs, std::vector<PairKey>& keys) const;
+                      const Add& add) const;
+  static std::uint32_t ClassOf(const particles::ParticleStore& store, const PairClassTable& classes,
+                               const SpherePair& p);
+  // Puts the pairs of a full build in sphere_pairs_, in key order, when that is the order of
+  // (class, sphere a, sphere b) (KeyOrderIsIndexOrder) and few classes are present: by counting
+  // (no keys, and the pairs held twice only block by block). False, having left `found` as it
+  // was, when there are too many classes.
+  bool SortByIndex(const particles::ParticleStore& store, const PairClassTable& classes,
+                   PairBlocks& found);
 
   // The sphere-geometry pairs: every clump against the geometries that moved since the last
   // geometry build (all of them without a previous build), and the clumps in `moved` (flagged

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <string>
 #include <tuple>
 
 #include "seedbed/core/rng.h"
@@ -129,6 +130,54 @@ TEST_P(NeighborListTest, MatchesBruteForceWithPeriodicImages) {
   EXPECT_EQ(ListedSpherePairs(list), SpherePairsWithinSkin(store, skin, L));
   EXPECT_GT(bp.NumGhosts(), 0);
   EXPECT_TRUE(StrictlyIncreasing(list.SphereKeys(store).ToVector()));
+}
+
+// A full build sorts by counting when the clumps' ids increase with their index (key order is
+// then the order of class, sphere a, sphere b), and by key otherwise or with many classes: each
+// way the list is every pair within the skin once, in strictly increasing key order, with the
+// class ranges covering it.
+TEST_P(NeighborListTest, FullBuildSortsIntoKeyOrderWithAndWithoutKeys) {
+  for (const int materials : {1, 3, 5}) {
+    for (const bool renumbered : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << materials << " materials, ids "
+                                        << (renumbered ? "decreasing" : "increasing"));
+      ParticleStore store = RandomClumps(400, kLo, kHi, 11);
+      for (std::size_t i = 0; i < store.NumClumps(); ++i) {
+        store.material[i] = static_cast<std::int32_t>(i % materials);
+        if (renumbered) store.id[i] = 5000 - 3 * i;
+      }
+      // Every material pair its own class: 15 classes with 5 materials (more than are counted).
+      PairClassTable classes{materials, std::vector<std::int32_t>(materials * materials)};
+      std::vector<std::string> names;
+      int next = 0;
+      for (int m1 = 0; m1 < materials; ++m1) {
+        names.push_back(std::string(1, static_cast<char>('a' + m1)));
+        for (int m2 = m1; m2 < materials; ++m2) {
+          classes.cls[m1 * materials + m2] = classes.cls[m2 * materials + m1] = next++;
+        }
+      }
+      Broadphase bp(PeriodicBox(GetParam()));
+      bp.SyncBodies(store);
+      const double skin = 0.001;
+      NeighborList list({skin});
+      list.Build(store, {}, bp, classes, names);
+      EXPECT_EQ(ListedSpherePairs(list), SpherePairsWithinSkin(store, skin, 0.1));
+      EXPECT_TRUE(StrictlyIncreasing(list.SphereKeys(store).ToVector()));
+      std::int32_t covered = 0;
+      for (const ClassRange& r : list.sphere_ranges()) {
+        EXPECT_EQ(r.begin, covered);
+        for (std::int32_t k = r.begin; k < r.end; ++k) {
+          const SpherePair& p = list.sphere_pairs()[k];
+          EXPECT_EQ(classes.Of(store.material[store.sphere_clump[p.sphere_a]],
+                               store.material[store.sphere_clump[p.sphere_b]]),
+                    static_cast<std::int32_t>(r.pair_class));
+        }
+        covered = r.end;
+      }
+      EXPECT_EQ(covered, static_cast<std::int32_t>(list.sphere_pairs().size()));
+      EXPECT_GE(list.sphere_ranges().size(), static_cast<std::size_t>(materials));
+    }
+  }
 }
 
 TEST_P(NeighborListTest, RebuildTriggerFollowsHalfSkin) {
