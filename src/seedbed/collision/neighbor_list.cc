@@ -151,27 +151,24 @@ class PairBlocks {
   }
   std::size_t size() const { return size_; }
   template <class Visit>
-  void ForEach(const Visit& visit) const {
-    for (std::size_t b = 0; b < blocks_.size(); ++b) {
-      const std::size_t n = b + 1 < blocks_.size() ? kBlockPairs : fill_;
-      for (std::size_t i = 0; i < n; ++i) visit(blocks_[b][i]);
-    }
+  void ForEach(const Visit& visit) {
+    Walk(visit, /*free=*/false);
   }
   // ForEach, freeing each block once it has been visited.
   template <class Visit>
   void Drain(const Visit& visit) {
-    ForEachBlock(visit);
+    Walk(visit, /*free=*/true);
     blocks_.clear();
     fill_ = size_ = 0;
   }
 
  private:
   template <class Visit>
-  void ForEachBlock(const Visit& visit) {
+  void Walk(const Visit& visit, bool free) {
     for (std::size_t b = 0; b < blocks_.size(); ++b) {
       const std::size_t n = b + 1 < blocks_.size() ? kBlockPairs : fill_;
       for (std::size_t i = 0; i < n; ++i) visit(blocks_[b][i]);
-      blocks_[b].reset();
+      if (free) blocks_[b].reset();
     }
   }
   static constexpr std::size_t kBlockPairs = 4096;
@@ -377,7 +374,9 @@ std::uint32_t NeighborList::ClassOf(const particles::ParticleStore& store,
 bool NeighborList::SortByIndex(const particles::ParticleStore& store, const PairClassTable& classes,
                                PairBlocks& found) {
   // The classes present, numbered in ascending order.
-  std::vector<std::int32_t> counted(classes.cls.size(), -1);
+  const std::int32_t max_class =
+      classes.cls.empty() ? -1 : *std::max_element(classes.cls.begin(), classes.cls.end());
+  std::vector<std::int32_t> counted(static_cast<std::size_t>(max_class + 1), -1);
   found.ForEach([&](const SpherePair& p) { counted[ClassOf(store, classes, p)] = 0; });
   std::size_t nc = 0;
   for (auto& c : counted) {
