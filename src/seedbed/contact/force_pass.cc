@@ -18,8 +18,9 @@ struct Block {
   std::array<ContactState, ForcePass::kBlock> states;
   std::array<ContactResult, ForcePass::kBlock> results;
   std::array<std::int32_t, ForcePass::kBlock> index;
-  std::array<Vec3, ForcePass::kBlock> arm_a;
-  std::array<Vec3, ForcePass::kBlock> arm_b;  // sphere pairs: the contact point
+  std::array<Vec3, ForcePass::kBlock> point;  // sphere pairs: the contact point
+  std::array<Vec3, ForcePass::kBlock> arm_a;  // geometry pairs: the lever arms
+  std::array<Vec3, ForcePass::kBlock> arm_b;
 };
 
 // Blocks of one class range, in order: [range.begin + k * kBlock, ...).
@@ -178,7 +179,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         // ask for them a few pairs ahead.
         if (k + kPrefetch < task.end) Prefetch(store, pairs[k + kPrefetch]);
         ContactState& s = blk.states[n];
-        if (!SphereContact(store, pairs[k], period, dt, s, blk.arm_b[n])) {
+        if (!SphereContact(store, pairs[k], period, dt, s, blk.point[n])) {
           // A pair not touching last step has no result already, unless the list is new.
           const bool was_touching = sphere_history.Active(k);
           if (was_touching) sphere_history.Reset(k);
@@ -200,7 +201,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
       for (int j = 0; j < n; ++j) {
         const int k = blk.index[j];
         const ContactResult& r = blk.results[j];
-        sphere_forces.results[base + j] = {r.force, blk.arm_b[j], r.rolling_a, r.rolling_b};
+        sphere_forces.results[base + j] = {r.force, blk.point[j], r.rolling_a, r.rolling_b};
         if (extra_torques_) sphere_forces.extra[base + j] = {r.torque_a, r.torque_b};
         sphere_forces.slot[k] = base + j;
       }
