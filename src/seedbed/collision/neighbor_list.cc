@@ -48,15 +48,24 @@ void MakeRanges(std::size_t n, const ClassOf& class_of, std::vector<ClassRange>&
   }
 }
 
-// Box of clump i's spheres at their current centres, enlarged by `half` (half the skin).
-Aabb ClumpBox(const particles::ParticleStore& store, int i, double half) {
+// Box of clump i's spheres with centres centre_of(s), enlarged by `half` (half the skin).
+template <class CentreOf>
+Aabb SpheresBox(const particles::ParticleStore& store, int i, double half,
+                const CentreOf& centre_of) {
   Aabb box{Vec3::Constant(kInf), Vec3::Constant(-kInf)};
   for (int s = store.first_sphere[i]; s < store.first_sphere[i + 1]; ++s) {
-    const auto& sw = store.sphere_world[s];
-    box.lo = box.lo.cwiseMin(sw.centre - Vec3::Constant(sw.radius + half));
-    box.hi = box.hi.cwiseMax(sw.centre + Vec3::Constant(sw.radius + half));
+    const Vec3& c = centre_of(s);
+    const double r = store.sphere_world[s].radius;
+    box.lo = box.lo.cwiseMin(c - Vec3::Constant(r + half));
+    box.hi = box.hi.cwiseMax(c + Vec3::Constant(r + half));
   }
   return box;
+}
+
+// The same at the spheres' current centres.
+Aabb ClumpBox(const particles::ParticleStore& store, int i, double half) {
+  return SpheresBox(store, i, half,
+                    [&](int s) -> const Vec3& { return store.sphere_world[s].centre; });
 }
 
 // Sorts `pairs` and `keys` (built side by side) by key and records the class ranges. Sorted
@@ -251,15 +260,8 @@ bool NeighborList::Contains(const ProxyBox& outer, const Aabb& inner) {
 }
 
 Aabb NeighborList::ReferenceBox(const particles::ParticleStore& store, int i) const {
-  const double half = 0.5 * options_.skin;
-  Aabb box{Vec3::Constant(kInf), Vec3::Constant(-kInf)};
-  for (int s = store.first_sphere[i]; s < store.first_sphere[i + 1]; ++s) {
-    const Vec3& c = sphere_reference_[s];
-    const double r = store.sphere_world[s].radius;
-    box.lo = box.lo.cwiseMin(c - Vec3::Constant(r + half));
-    box.hi = box.hi.cwiseMax(c + Vec3::Constant(r + half));
-  }
-  return box;
+  return SpheresBox(store, i, 0.5 * options_.skin,
+                    [&](int s) -> const Vec3& { return sphere_reference_[s]; });
 }
 
 void NeighborList::RemoveClumps(std::span<const int> map) {
@@ -322,22 +324,16 @@ void NeighborList::Build(const particles::ParticleStore& store,
   // Clump pairs are expanded into sphere pairs within the skin as the broadphase finds them.
   // The old list goes first (the history has set its entries aside).
   std::vector<SpherePair>().swap(sphere_pairs_);
-  if (KeyOrderIsIndexOrder(store)) {
-    // Sorted without keys: by counting into (class, sphere a) buckets, then by sphere b.
-    PairBlocks found;
-    num_body_pairs_ = broadphase.FindPairs(
-        changed, [&](int i) { return ToAabb(proxy_boxes_[i]); }, ghost_margin_,
-        [&](const BodyPair& bp) {
-          AddSpherePairs(store, classes, material_names, bp,
-                         [&](const SpherePair& p, std::uint32_t) { found.push_back(p); });
-        });
-    if (SortByIndex(store, classes, found)) {
-      ++num_builds_;
-      geometry_reference_.clear();  // every clump has new boxes: scan every geometry
-      UpdateGeometryPairs(store, geometries, classes, material_names, {}, nullptr);
-      return;
-    }
-    // Too many classes to count into: by key.
+  PairBlocks found;
+  num_body_pairs_ = broadphase.FindPairs(
+      changed, [&](int i) { return ToAabb(proxy_boxes_[i]); }, ghost_margin_,
+      [&](const BodyPair& bp) {
+        AddSpherePairs(store, classes, material_names, bp,
+                       [&](const SpherePair& p, std::uint32_t) { found.push_back(p); });
+      });
+  // Sorted without keys when that gives key order (by counting into (class, sphere a) buckets,
+  // then by sphere b), else by key.
+  if (!KeyOrderIsIndexOrder(store) || !SortByIndex(store, classes, found)) {
     std::vector<PairKey> keys;
     keys.reserve(found.size());
     sphere_pairs_.reserve(found.size());
@@ -345,19 +341,6 @@ void NeighborList::Build(const particles::ParticleStore& store,
       sphere_pairs_.push_back(p);
       keys.push_back(KeyOf(store, ClassOf(store, classes, p), p));
     });
-    SortByKey(sphere_pairs_, keys, sphere_ranges_, /*keep_keys=*/false);
-  } else {
-    // The keys are needed for the sort only.
-    std::vector<PairKey> keys;
-    num_body_pairs_ = broadphase.FindPairs(
-        changed, [&](int i) { return ToAabb(proxy_boxes_[i]); }, ghost_margin_,
-        [&](const BodyPair& bp) {
-          AddSpherePairs(store, classes, material_names, bp,
-                         [&](const SpherePair& p, std::uint32_t cls) {
-                           sphere_pairs_.push_back(p);
-                           keys.push_back(KeyOf(store, cls, p));
-                         });
-        });
     SortByKey(sphere_pairs_, keys, sphere_ranges_, /*keep_keys=*/false);
   }
   ++num_builds_;
