@@ -1,5 +1,7 @@
 #include "seedbed/contact/force_pass.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -148,14 +150,13 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
   // Room for every pair to start a contact in this pass.
   sphere_history.Prepare();
   geometry_history.Prepare();
-  // Each block takes the places of its touching pairs' results from these counters.
-  std::atomic<std::uint32_t> next_slot{0}, next_gslot{0};
+  // Each block of geometry pairs takes the places of its touching pairs' results from this
+  // counter.
+  std::atomic<std::uint32_t> next_gslot{0};
   sphere_forces.generation = sphere_generation;
   geometry_forces.generation = geometry_generation;
   const Vec3 period = list.Period();
-  const std::vector<Task> tasks = MakeTasks(list.sphere_ranges());
   const std::vector<Task> gtasks = MakeTasks(list.geometry_ranges());
-  const int n_tasks = static_cast<int>(tasks.size());
   const int n_gtasks = static_cast<int>(gtasks.size());
   std::int64_t n_contacts = 0, n_gcontacts = 0;
   double max_rel = 0;
@@ -165,49 +166,77 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
     return std::chrono::duration<double>(b - a).count();
   };
 
+  const auto& ranges = list.sphere_ranges();
+  const std::int64_t n_clumps = static_cast<std::int64_t>(store.NumClumps());
+  // The first pair of range r whose side a is clump `c` or later (the pairs of a range run in
+  // the order of side a's clump when the clump ids increase with the index, as they do unless
+  // clumps were given ids out of order; the split is then only less even).
+  auto split = [&](const collision::ClassRange& r, std::int64_t c) {
+    const auto* first = pairs.data() + r.begin;
+    const auto* at = std::partition_point(first, pairs.data() + r.end, [&](const auto& p) {
+      return store.sphere_clump[p.sphere_a] < c;
+    });
+    return static_cast<std::int32_t>(at - pairs.data());
+  };
+
 #pragma omp parallel reduction(+ : n_contacts, n_gcontacts, narrow_s, model_s) \
-    reduction(max : max_rel) if (n_tasks + n_gtasks > 8)
+    reduction(max : max_rel) if (pairs.size() + gpairs.size() > 8 * kBlock)
   {
     Block blk;
-#pragma omp for schedule(dynamic, 4) nowait
-    for (int t = 0; t < n_tasks; ++t) {
-      const Task& task = tasks[t];
-      const auto t0 = Clock::now();
-      int n = 0;
-      for (std::int32_t k = task.begin; k < task.end; ++k) {
-        // Sphere b and its clump lie anywhere in the arrays (pairs run in the order of sphere a):
-        // ask for them a few pairs ahead.
-        if (k + kPrefetch < task.end) Prefetch(store, pairs[k + kPrefetch]);
-        ContactState& s = blk.states[n];
-        if (!SphereContact(store, pairs[k], period, dt, s, blk.point[n])) {
-          // A pair not touching last step has no result already, unless the list is new.
-          const bool was_touching = sphere_history.Active(k);
-          if (was_touching) sphere_history.Reset(k);
-          if (was_touching || fresh) sphere_forces.slot[k] = SphereForces::kNone;
-          continue;
+    // Each thread takes the sphere pairs whose side a is one of the clumps it integrates
+    // (dynamics::AdvanceClumps splits the clumps the same way), so the clumps' states, the
+    // pairs' history and their results stay in the cache of the core that writes them. Its
+    // results go to a part of `results` of its own, which starts where the pairs of the
+    // threads before it would end: the places are the same on every pass with the same
+    // contacts, whatever the timing.
+    const std::int64_t threads = omp_get_num_threads(), me = omp_get_thread_num();
+    const std::int64_t c_lo = n_clumps * me / threads, c_hi = n_clumps * (me + 1) / threads;
+    std::uint32_t place = 0;
+    for (const auto& r : ranges) place += static_cast<std::uint32_t>(split(r, c_lo) - r.begin);
+    for (const auto& r : ranges) {
+      const std::int32_t lo = split(r, c_lo);
+      const std::int32_t hi = std::max(lo, split(r, c_hi));
+      for (std::int32_t begin = lo; begin < hi; begin += kBlock) {
+        const std::int32_t end = std::min(hi, begin + kBlock);
+        const auto t0 = Clock::now();
+        int n = 0;
+        for (std::int32_t k = begin; k < end; ++k) {
+          // Sphere b and its clump lie anywhere in the arrays (pairs run in the order of sphere
+          // a): ask for them a few pairs ahead.
+          if (k + kPrefetch < end) Prefetch(store, pairs[k + kPrefetch]);
+          ContactState& s = blk.states[n];
+          if (!SphereContact(store, pairs[k], period, dt, s, blk.point[n])) {
+            // A pair not touching last step has no result already, unless the list is new.
+            const bool was_touching = sphere_history.Active(k);
+            if (was_touching) sphere_history.Reset(k);
+            if (was_touching || fresh) sphere_forces.slot[k] = SphereForces::kNone;
+            continue;
+          }
+          s.history = sphere_history.Activate(k);
+          blk.index[n] = k;
+          max_rel = std::max(max_rel, s.overlap / std::min(s.radius_a, s.radius_b));
+          ++n;
         }
-        s.history = sphere_history.Activate(k);
-        blk.index[n] = k;
-        max_rel = std::max(max_rel, s.overlap / std::min(s.radius_a, s.radius_b));
-        ++n;
+        const auto t1 = Clock::now();
+        narrow_s += seconds(t0, t1);
+        if (n == 0) continue;
+        models_[r.pair_class]->Evaluate({blk.states.data(), static_cast<std::size_t>(n)},
+                                        {blk.results.data(), static_cast<std::size_t>(n)});
+        model_s += seconds(t1, Clock::now());
+        for (int j = 0; j < n; ++j) {
+          const int k = blk.index[j];
+          const ContactResult& res = blk.results[j];
+          sphere_forces.results[place + j] = {res.force, blk.point[j], res.rolling_a,
+                                              res.rolling_b};
+          if (extra_torques_) sphere_forces.extra[place + j] = {res.torque_a, res.torque_b};
+          sphere_forces.slot[k] = place + j;
+        }
+        place += static_cast<std::uint32_t>(n);
+        n_contacts += n;
       }
-      const auto t1 = Clock::now();
-      narrow_s += seconds(t0, t1);
-      if (n == 0) continue;
-      models_[task.range->pair_class]->Evaluate({blk.states.data(), static_cast<std::size_t>(n)},
-                                                {blk.results.data(), static_cast<std::size_t>(n)});
-      model_s += seconds(t1, Clock::now());
-      const std::uint32_t base = next_slot.fetch_add(n, std::memory_order_relaxed);
-      for (int j = 0; j < n; ++j) {
-        const int k = blk.index[j];
-        const ContactResult& r = blk.results[j];
-        sphere_forces.results[base + j] = {r.force, blk.point[j], r.rolling_a, r.rolling_b};
-        if (extra_torques_) sphere_forces.extra[base + j] = {r.torque_a, r.torque_b};
-        sphere_forces.slot[k] = base + j;
-      }
-      n_contacts += n;
     }
 
+    // The geometry pairs are shared out as the threads come free.
 #pragma omp for schedule(dynamic, 4)
     for (int t = 0; t < n_gtasks; ++t) {
       const Task& task = gtasks[t];

@@ -4,10 +4,11 @@
 // Work is split into fixed blocks of pairs; each block gathers its touching contacts into a
 // ContactState buffer, calls the class's model once, and writes the results of its touching
 // pairs (sphere pairs: the force on b, the contact point and the rolling resistance on a and b;
-// geometry pairs: also the torques and the power) to places it takes from a shared counter,
-// recording each pair's place. Nothing is
-// summed here: the per-clump sums happen afterwards in pair order, so results are the same bits
-// for any number of threads.
+// geometry pairs: also the torques and the power), recording each pair's place. Each thread
+// takes the sphere pairs whose side a is one of the clumps it integrates and puts their results
+// in a part of the results of its own; the geometry pairs are shared out as the threads come
+// free, their places taken from a shared counter. Nothing is summed here: the per-clump sums
+// happen afterwards in pair order, so results are the same bits for any number of threads.
 //
 // A pair that is not touching has its history reset and no result (marked once, when it
 // separates; after a neighbour-list rebuild every pair is marked).
@@ -55,14 +56,14 @@ struct GeometryResult {
 
 // Results of the pairs of one list, kept for the touching pairs only (a third of the pairs of a
 // settled bed): slot[k] is the place of pair k's result, or kNone when it is not touching. The
-// places are handed out by the pass as it goes (which depends on the threads), the values never
-// depend on them, and readers go by pair index, so sums in pair order are the same bits.
+// places depend on the threads, the values never do, and readers go by pair index, so sums in
+// pair order are the same bits.
 template <class Result>
 struct PairResults {
   static constexpr std::uint32_t kNone = 0xffffffffu;
   std::vector<std::uint32_t> slot;
-  // Room for every pair; the pass fills it from the front, so only the touching pairs' share of
-  // it is ever resident.
+  // Room for every pair; the pass fills it from the front (sphere pairs: each thread from the
+  // front of its own part), so only the touching pairs' share of it is ever resident.
   LazyArray<Result> results;
   std::size_t size() const { return slot.size(); }
   const Result* Of(std::size_t k) const { return slot[k] == kNone ? nullptr : &results[slot[k]]; }

@@ -21,8 +21,9 @@ struct Bed {
   std::unique_ptr<dynamics::World> world;
 };
 
-// About 400 (or `count`) two- and three-sphere clumps dropped into a box periodic along y.
-std::unique_ptr<Bed> MakeBed(bool partial_rebuild = true, int count = 400) {
+// About 400 (or `count`) two- and three-sphere clumps dropped into a box periodic along y; with
+// two materials the clumps alternate between them (three interaction classes, one law).
+std::unique_ptr<Bed> MakeBed(bool partial_rebuild = true, int count = 400, int materials = 1) {
   auto bed = std::make_unique<Bed>();
   bed->model.kn = 2e3;
   bed->model.cn = 0.3;
@@ -35,7 +36,15 @@ std::unique_ptr<Bed> MakeBed(bool partial_rebuild = true, int count = 400) {
   o.skin = 0.001;
   o.proxy_slack = 0.001;
   o.partial_rebuild = partial_rebuild;
-  bed->world = std::make_unique<dynamics::World>(o, testing::SingleMaterialSetup(&bed->model));
+  dynamics::ContactSetup setup = testing::SingleMaterialSetup(&bed->model);
+  if (materials == 2) {
+    setup.materials.push_back({"clay", 2600, 2.56e6, 0.28});
+    setup.classes.num_materials = 2;
+    setup.classes.cls = {0, 1, 1, 2};
+    setup.models = {&bed->model, &bed->model, &bed->model};
+    setup.class_names = {"soil-soil", "soil-clay", "clay-clay"};
+  }
+  bed->world = std::make_unique<dynamics::World>(o, setup);
   geometry::Geometry floor = testing::FloorPlane();
   bed->world->AddGeometry(floor);
   for (int side = 0; side < 2; ++side) {
@@ -60,6 +69,7 @@ std::unique_ptr<Bed> MakeBed(bool partial_rebuild = true, int count = 400) {
         Vec3(0.008 + 0.012 * (i % 7), 0.005 + 0.0125 * ((i / 7) % 4), 0.006 + 0.011 * (i / 28));
     c.velocity = Vec3(rng.Uniform(-0.2, 0.2), rng.Uniform(-0.2, 0.2), -1.0);
     c.orientation = Quat(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()).normalized();
+    c.material = i % materials;
     bed->world->AddClump(c);
   }
   return bed;
@@ -89,69 +99,81 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
   EXPECT_EQ(one->world->geometries()[0].wrench.force, two->world->geometries()[0].wrench.force);
 }
 
-// The force pass keeps results for the touching pairs only, at places handed out as the blocks
-// finish: a pair has a result exactly when its spheres overlap, the places are distinct and as
-// many as the contacts, the values of each pair are the same bits on one and two threads
-// (wherever they landed), and a pair that separates loses its result at the next pass.
+// The force pass keeps results for the touching pairs only: a pair has a result exactly when
+// its spheres overlap, the places are distinct and within the room of the list, the values of
+// each pair are the same bits on one, two and three threads (wherever they landed: each thread
+// fills a part of its own), also with three interaction classes, and a pair that separates loses
+// its result at the next pass.
 TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
-  auto bed = MakeBed();
-  bed->world->Run(3000);
-  dynamics::World& w = *bed->world;  // read only (the history accessors are not const)
-  const auto& pairs = w.neighbor_list().sphere_pairs();
-  const Vec3 period = w.neighbor_list().Period();
-  const contact::ForcePass pass(w.contact_setup().models);
-  const int saved = omp_get_max_threads();
-  std::vector<contact::SphereForces> forces(2);
-  std::int64_t contacts = 0;
-  for (int threads : {1, 2}) {
-    omp_set_num_threads(threads);
-    // Copies: the pass updates the histories.
+  for (int materials : {2, 1}) {
+    SCOPED_TRACE(materials);
+    auto bed = MakeBed(true, 400, materials);
+    bed->world->Run(3000);
+    dynamics::World& w = *bed->world;  // read only (the history accessors are not const)
+    const auto& pairs = w.neighbor_list().sphere_pairs();
+    const Vec3 period = w.neighbor_list().Period();
+    const contact::ForcePass pass(w.contact_setup().models);
+    ASSERT_EQ(w.neighbor_list().sphere_ranges().size(), materials == 2 ? 3u : 1u);
+    const int saved = omp_get_max_threads();
+    std::vector<contact::SphereForces> forces(3);
+    std::int64_t contacts = 0;
+    for (int threads : {1, 2, 3}) {
+      omp_set_num_threads(threads);
+      // Copies: the pass updates the histories.
+      contact::HistoryStore sh = w.sphere_history(), gh = w.geometry_history();
+      contact::GeometryForces geometry;
+      contacts = pass.Run(w.store(), w.geometries(), w.neighbor_list(), w.dt(), sh, gh,
+                          forces[threads - 1], geometry)
+                     .sphere_contacts;
+    }
+    omp_set_num_threads(saved);
+    ASSERT_GT(contacts, 200) << "the bed must be in contact";
+    const particles::ParticleStore& s = w.store();
+    std::vector<std::vector<char>> used(3, std::vector<char>(pairs.size(), 0));
+    std::int64_t with_result = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const auto& a = s.sphere_world[pairs[k].sphere_a];
+      const auto& b = s.sphere_world[pairs[k].sphere_b];
+      const double d = (b.centre + pairs[k].image * period - a.centre).norm();
+      const contact::SphereResult* one = forces[0].Of(k);
+      ASSERT_EQ(one != nullptr, d < a.radius + b.radius) << "pair " << k;
+      if (!one) continue;
+      ++with_result;
+      // One thread fills the results from the front.
+      ASSERT_LT(forces[0].slot[k], static_cast<std::uint32_t>(contacts));
+      for (int t = 0; t < 3; ++t) {
+        const contact::SphereResult* r = forces[t].Of(k);
+        ASSERT_NE(r, nullptr) << "pair " << k << ", " << t + 1 << " threads";
+        const std::uint32_t slot = forces[t].slot[k];
+        ASSERT_LT(slot, pairs.size());
+        EXPECT_FALSE(used[t][slot])
+            << "two pairs share place " << slot << ", " << t + 1 << " threads";
+        used[t][slot] = 1;
+        EXPECT_EQ(std::memcmp(one, r, sizeof(contact::SphereResult)), 0) << "pair " << k;
+      }
+    }
+    EXPECT_EQ(with_result, contacts);
+    if (materials == 2) continue;
+
+    // One clump lifted far above the bed: the same list, and its pairs have no result any more.
+    particles::ParticleStore lifted = s;
+    const int c = s.sphere_clump[pairs[forces[0].slot.size() / 2].sphere_a];
+    lifted.position[c].z() += 1.0;
+    lifted.UpdateSphereWorld();
     contact::HistoryStore sh = w.sphere_history(), gh = w.geometry_history();
     contact::GeometryForces geometry;
-    contacts = pass.Run(w.store(), w.geometries(), w.neighbor_list(), w.dt(), sh, gh,
-                        forces[threads - 1], geometry)
-                   .sphere_contacts;
+    pass.Run(s, w.geometries(), w.neighbor_list(), w.dt(), sh, gh, forces[0], geometry);
+    pass.Run(lifted, w.geometries(), w.neighbor_list(), w.dt(), sh, gh, forces[0], geometry);
+    int checked = 0;
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      if (s.sphere_clump[pairs[k].sphere_a] != c && s.sphere_clump[pairs[k].sphere_b] != c)
+        continue;
+      EXPECT_EQ(forces[0].Of(k), nullptr) << "pair " << k << " of the lifted clump";
+      EXPECT_FALSE(sh.Active(k));
+      ++checked;
+    }
+    EXPECT_GT(checked, 0);
   }
-  omp_set_num_threads(saved);
-  ASSERT_GT(contacts, 200) << "the bed must be in contact";
-  const particles::ParticleStore& s = w.store();
-  std::vector<char> used(pairs.size(), 0);
-  std::int64_t with_result = 0;
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const auto& a = s.sphere_world[pairs[k].sphere_a];
-    const auto& b = s.sphere_world[pairs[k].sphere_b];
-    const double d = (b.centre + pairs[k].image * period - a.centre).norm();
-    const contact::SphereResult* one = forces[0].Of(k);
-    const contact::SphereResult* two = forces[1].Of(k);
-    ASSERT_EQ(one != nullptr, d < a.radius + b.radius) << "pair " << k;
-    ASSERT_EQ(one != nullptr, two != nullptr) << "pair " << k;
-    if (!one) continue;
-    ++with_result;
-    const std::uint32_t slot = forces[0].slot[k];
-    ASSERT_LT(slot, static_cast<std::uint32_t>(contacts));
-    EXPECT_FALSE(used[slot]) << "two pairs share place " << slot;
-    used[slot] = 1;
-    EXPECT_EQ(std::memcmp(one, two, sizeof(contact::SphereResult)), 0) << "pair " << k;
-  }
-  EXPECT_EQ(with_result, contacts);
-
-  // One clump lifted far above the bed: the same list, and its pairs have no result any more.
-  particles::ParticleStore lifted = s;
-  const int c = s.sphere_clump[pairs[forces[0].slot.size() / 2].sphere_a];
-  lifted.position[c].z() += 1.0;
-  lifted.UpdateSphereWorld();
-  contact::HistoryStore sh = w.sphere_history(), gh = w.geometry_history();
-  contact::GeometryForces geometry;
-  pass.Run(s, w.geometries(), w.neighbor_list(), w.dt(), sh, gh, forces[0], geometry);
-  pass.Run(lifted, w.geometries(), w.neighbor_list(), w.dt(), sh, gh, forces[0], geometry);
-  int checked = 0;
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    if (s.sphere_clump[pairs[k].sphere_a] != c && s.sphere_clump[pairs[k].sphere_b] != c) continue;
-    EXPECT_EQ(forces[0].Of(k), nullptr) << "pair " << k << " of the lifted clump";
-    EXPECT_FALSE(sh.Active(k));
-    ++checked;
-  }
-  EXPECT_GT(checked, 0);
 }
 
 // Above 1000 clumps the dynamics stage runs on the threads, each summing only the runs of pairs
@@ -196,17 +218,21 @@ TEST(Determinism, ExtraTorquesOfAModelReachBothClumps) {
 }
 
 TEST(Determinism, ThreadsSummingTheirOwnPairRunsGiveTheBitsOfOneThread) {
-  const int saved = omp_get_max_threads();
-  omp_set_num_threads(1);
-  auto one = MakeBed(true, 1400);
-  one->world->Run(2500);
-  omp_set_num_threads(2);
-  auto two = MakeBed(true, 1400);
-  two->world->Run(2500);
-  omp_set_num_threads(saved);
-  ASSERT_GT(one->world->last_stats().sphere_contacts, 100) << "the bed must be in contact";
-  EXPECT_GT(one->world->neighbor_list().num_builds(), 2);
-  EXPECT_TRUE(SameBits(one->world->store(), two->world->store()));
+  // Also with two materials: three class ranges, each split among the threads by side a.
+  for (int materials : {1, 2}) {
+    SCOPED_TRACE(materials);
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(1);
+    auto one = MakeBed(true, 1400, materials);
+    one->world->Run(2500);
+    omp_set_num_threads(2);
+    auto two = MakeBed(true, 1400, materials);
+    two->world->Run(2500);
+    omp_set_num_threads(saved);
+    ASSERT_GT(one->world->last_stats().sphere_contacts, 100) << "the bed must be in contact";
+    EXPECT_GT(one->world->neighbor_list().num_builds(), 2);
+    EXPECT_TRUE(SameBits(one->world->store(), two->world->store()));
+  }
 }
 
 // Rebuilding only the pairs of the clumps that moved keeps every pair that can touch, so the
