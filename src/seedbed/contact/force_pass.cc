@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 
@@ -24,23 +23,6 @@ struct Block {
   std::array<Vec3, ForcePass::kBlock> arm_a;  // geometry pairs: the lever arms
   std::array<Vec3, ForcePass::kBlock> arm_b;
 };
-
-// Blocks of one class range, in order: [range.begin + k * kBlock, ...).
-struct Task {
-  const collision::ClassRange* range;
-  std::int32_t begin;
-  std::int32_t end;
-};
-
-std::vector<Task> MakeTasks(const std::vector<collision::ClassRange>& ranges) {
-  std::vector<Task> tasks;
-  for (const auto& r : ranges) {
-    for (std::int32_t b = r.begin; b < r.end; b += ForcePass::kBlock) {
-      tasks.push_back({&r, b, std::min(r.end, b + ForcePass::kBlock)});
-    }
-  }
-  return tasks;
-}
 
 constexpr int kPrefetch = 8;
 
@@ -129,7 +111,8 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
                               std::span<const geometry::Geometry> geometries,
                               const collision::NeighborList& list, double dt,
                               HistoryStore& sphere_history, HistoryStore& geometry_history,
-                              SphereForces& sphere_forces, GeometryForces& geometry_forces) const {
+                              SphereForces& sphere_forces, GeometryForces& geometry_forces,
+                              ClumpShares* shares) const {
   const auto& pairs = list.sphere_pairs();
   const auto& gpairs = list.geometry_pairs();
   // After a rebuild the pair indices mean other pairs: every result is written this pass, zero
@@ -150,14 +133,9 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
   // Room for every pair to start a contact in this pass.
   sphere_history.Prepare();
   geometry_history.Prepare();
-  // Each block of geometry pairs takes the places of its touching pairs' results from this
-  // counter.
-  std::atomic<std::uint32_t> next_gslot{0};
   sphere_forces.generation = sphere_generation;
   geometry_forces.generation = geometry_generation;
   const Vec3 period = list.Period();
-  const std::vector<Task> gtasks = MakeTasks(list.geometry_ranges());
-  const int n_gtasks = static_cast<int>(gtasks.size());
   std::int64_t n_contacts = 0, n_gcontacts = 0;
   double max_rel = 0;
   double narrow_s = 0, model_s = 0;
@@ -167,32 +145,44 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
   };
 
   const auto& ranges = list.sphere_ranges();
-  const std::int64_t n_clumps = static_cast<std::int64_t>(store.NumClumps());
-  // The first pair of range r whose side a is clump `c` or later (the pairs of a range run in
+  const auto& granges = list.geometry_ranges();
+  const auto n_clumps = static_cast<std::int32_t>(store.NumClumps());
+  // The first pair of range r whose side a is clump `c` or later. The pairs of a range run in
   // the order of side a's clump when the clump ids increase with the index, as they do unless
-  // clumps were given ids out of order; the split is then only less even).
-  auto split = [&](const collision::ClassRange& r, std::int64_t c) {
-    const auto* first = pairs.data() + r.begin;
-    const auto* at = std::partition_point(first, pairs.data() + r.end, [&](const auto& p) {
-      return store.sphere_clump[p.sphere_a] < c;
-    });
+  // clumps were given ids out of order; the shares of the pairs are then only less even.
+  auto split = [&](const collision::ClassRange& r, std::int32_t c) {
+    const auto* at =
+        std::partition_point(pairs.data() + r.begin, pairs.data() + r.end,
+                             [&](const auto& p) { return store.sphere_clump[p.sphere_a] < c; });
     return static_cast<std::int32_t>(at - pairs.data());
+  };
+  auto gsplit = [&](const collision::ClassRange& r, std::int32_t c) {
+    const auto* at = std::partition_point(gpairs.data() + r.begin, gpairs.data() + r.end,
+                                          [&](const auto& p) { return p.clump < c; });
+    return static_cast<std::int32_t>(at - gpairs.data());
   };
 
 #pragma omp parallel reduction(+ : n_contacts, n_gcontacts, narrow_s, model_s) \
     reduction(max : max_rel) if (pairs.size() + gpairs.size() > 8 * kBlock)
   {
+    const auto start = Clock::now();
     Block blk;
-    // Each thread takes the sphere pairs whose side a is one of the clumps it integrates
-    // (dynamics::AdvanceClumps splits the clumps the same way), so the clumps' states, the
-    // pairs' history and their results stay in the cache of the core that writes them. Its
-    // results go to a part of `results` of its own, which starts where the pairs of the
-    // threads before it would end: the places are the same on every pass with the same
-    // contacts, whatever the timing.
-    const std::int64_t threads = omp_get_num_threads(), me = omp_get_thread_num();
-    const std::int64_t c_lo = n_clumps * me / threads, c_hi = n_clumps * (me + 1) / threads;
-    std::uint32_t place = 0;
+    // Each thread takes the pairs whose side a is one of the clumps of its share, which it
+    // also integrates, so the clumps' states, the pairs' history and their results stay in the
+    // cache of the core that writes them. Its results go to a part of `results` of its own,
+    // which starts where the pairs of the threads before it end; the places do not depend on
+    // the timing.
+    const int threads = omp_get_num_threads(), me = omp_get_thread_num();
+    const std::int32_t c_lo =
+        shares ? shares->Begin(me, threads, n_clumps)
+               : static_cast<std::int32_t>(std::int64_t{n_clumps} * me / threads);
+    const std::int32_t c_hi =
+        shares ? shares->Begin(me + 1, threads, n_clumps)
+               : static_cast<std::int32_t>(std::int64_t{n_clumps} * (me + 1) / threads);
+    std::uint32_t place = 0, gplace = 0;
     for (const auto& r : ranges) place += static_cast<std::uint32_t>(split(r, c_lo) - r.begin);
+    for (const auto& r : granges) gplace += static_cast<std::uint32_t>(gsplit(r, c_lo) - r.begin);
+
     for (const auto& r : ranges) {
       const std::int32_t lo = split(r, c_lo);
       const std::int32_t hi = std::max(lo, split(r, c_hi));
@@ -236,51 +226,101 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
       }
     }
 
-    // The geometry pairs are shared out as the threads come free.
-#pragma omp for schedule(dynamic, 4)
-    for (int t = 0; t < n_gtasks; ++t) {
-      const Task& task = gtasks[t];
-      const auto t0 = Clock::now();
-      int n = 0;
-      for (std::int32_t k = task.begin; k < task.end; ++k) {
-        const collision::GeometryPair& p = gpairs[k];
-        ContactState& s = blk.states[n];
-        if (!GeometryContact(store, geometries[p.geometry], p, period, dt, s, blk.arm_a[n],
-                             blk.arm_b[n])) {
-          const bool was_touching = geometry_history.Active(k);
-          if (was_touching) geometry_history.Reset(k);
-          if (was_touching || gfresh) geometry_forces.slot[k] = GeometryForces::kNone;
-          continue;
+    for (const auto& r : granges) {
+      const std::int32_t lo = gsplit(r, c_lo);
+      const std::int32_t hi = std::max(lo, gsplit(r, c_hi));
+      for (std::int32_t begin = lo; begin < hi; begin += kBlock) {
+        const std::int32_t end = std::min(hi, begin + kBlock);
+        const auto t0 = Clock::now();
+        int n = 0;
+        for (std::int32_t k = begin; k < end; ++k) {
+          const collision::GeometryPair& p = gpairs[k];
+          ContactState& s = blk.states[n];
+          if (!GeometryContact(store, geometries[p.geometry], p, period, dt, s, blk.arm_a[n],
+                               blk.arm_b[n])) {
+            const bool was_touching = geometry_history.Active(k);
+            if (was_touching) geometry_history.Reset(k);
+            if (was_touching || gfresh) geometry_forces.slot[k] = GeometryForces::kNone;
+            continue;
+          }
+          s.history = geometry_history.Activate(k);
+          blk.index[n] = k;
+          max_rel = std::max(max_rel, s.overlap / s.radius_a);
+          ++n;
         }
-        s.history = geometry_history.Activate(k);
-        blk.index[n] = k;
-        max_rel = std::max(max_rel, s.overlap / s.radius_a);
-        ++n;
+        const auto t1 = Clock::now();
+        narrow_s += seconds(t0, t1);
+        if (n == 0) continue;
+        models_[r.pair_class]->Evaluate({blk.states.data(), static_cast<std::size_t>(n)},
+                                        {blk.results.data(), static_cast<std::size_t>(n)});
+        model_s += seconds(t1, Clock::now());
+        for (int j = 0; j < n; ++j) {
+          const int k = blk.index[j];
+          const Vec3& f = blk.results[j].force;
+          const geometry::Geometry& g = geometries[gpairs[k].geometry];
+          GeometryResult& out = geometry_forces.results[gplace + j];
+          out.force = f;
+          out.torque_a = blk.results[j].torque_a - blk.arm_a[j].cross(f);
+          out.torque_b = blk.results[j].torque_b + blk.arm_b[j].cross(f);
+          out.rolling_a = blk.results[j].rolling_a;
+          // The particle receives -f at the contact point, which moves with the geometry
+          // surface.
+          out.power = -f.dot(g.SurfaceVelocity(g.position + blk.arm_b[j]));
+          geometry_forces.slot[k] = gplace + j;
+        }
+        gplace += static_cast<std::uint32_t>(n);
+        n_gcontacts += n;
       }
-      const auto t1 = Clock::now();
-      narrow_s += seconds(t0, t1);
-      if (n == 0) continue;
-      models_[task.range->pair_class]->Evaluate({blk.states.data(), static_cast<std::size_t>(n)},
-                                                {blk.results.data(), static_cast<std::size_t>(n)});
-      model_s += seconds(t1, Clock::now());
-      const std::uint32_t base = next_gslot.fetch_add(n, std::memory_order_relaxed);
-      for (int j = 0; j < n; ++j) {
-        const int k = blk.index[j];
-        const Vec3& f = blk.results[j].force;
-        const geometry::Geometry& g = geometries[gpairs[k].geometry];
-        GeometryResult& out = geometry_forces.results[base + j];
-        out.force = f;
-        out.torque_a = blk.results[j].torque_a - blk.arm_a[j].cross(f);
-        out.torque_b = blk.results[j].torque_b + blk.arm_b[j].cross(f);
-        out.rolling_a = blk.results[j].rolling_a;
-        // The particle receives -f at the contact point, which moves with the geometry surface.
-        out.power = -f.dot(g.SurfaceVelocity(g.position + blk.arm_b[j]));
-        geometry_forces.slot[k] = base + j;
-      }
-      n_gcontacts += n;
     }
+    if (shares) shares->AddBusy(me, seconds(start, Clock::now()));
   }
   return {n_contacts, n_gcontacts, max_rel, narrow_s, model_s};
+}
+
+void ClumpShares::Rebalance(int threads, std::int32_t n) {
+  const auto team = static_cast<std::size_t>(threads);
+  const bool timed = bounds_.size() == team + 1 && bounds_.back() == n && busy_.size() == team &&
+                     std::all_of(busy_.begin(), busy_.end(), [](Busy b) { return b.seconds > 0; });
+  if (!timed || threads < 2) {
+    bounds_.resize(team + 1);
+    for (int t = 0; t <= threads; ++t) {
+      bounds_[t] = static_cast<std::int32_t>(std::int64_t{n} * t / threads);
+    }
+    busy_.assign(team, Busy{});
+    return;
+  }
+  // Each thread's rate in clumps per second; the shares that would have taken equal times are
+  // proportional to the rates. Half of the way there, and no share below a quarter of an even
+  // one, so that one slow interval (the machine) cannot empty a thread.
+  std::vector<double> rate(team);
+  double sum = 0;
+  for (std::size_t t = 0; t < team; ++t) {
+    rate[t] = std::max(1, bounds_[t + 1] - bounds_[t]) / busy_[t].seconds;
+    sum += rate[t];
+  }
+  std::vector<double> share(team);
+  const double least = 0.25 * n / threads;
+  double excess = 0, free = 0;
+  for (std::size_t t = 0; t < team; ++t) {
+    const double old = bounds_[t + 1] - bounds_[t];
+    share[t] = 0.5 * old + 0.5 * n * rate[t] / sum;  // these add up to n
+    if (share[t] < least) {
+      excess += least - share[t];
+      share[t] = least;
+    } else {
+      free += share[t];
+    }
+  }
+  // What the smallest shares were raised by comes off the others, in proportion.
+  double acc = 0;
+  for (std::size_t t = 0; t < team; ++t) {
+    if (share[t] > least && free > 0) share[t] -= excess * share[t] / free;
+    acc += share[t];
+    bounds_[t + 1] = static_cast<std::int32_t>(std::lround(acc));
+  }
+  bounds_[0] = 0;
+  bounds_[team] = n;
+  for (auto& b : busy_) b.seconds = 0;
 }
 
 double ForcePass::StoredEnergy(const particles::ParticleStore& store,

@@ -5,15 +5,15 @@
 // ContactState buffer, calls the class's model once, and writes the results of its touching
 // pairs (sphere pairs: the force on b, the contact point and the rolling resistance on a and b;
 // geometry pairs: also the torques and the power), recording each pair's place. Each thread
-// takes the sphere pairs whose side a is one of the clumps it integrates and puts their results
-// in a part of the results of its own; the geometry pairs are shared out as the threads come
-// free, their places taken from a shared counter. Nothing is summed here: the per-clump sums
+// takes the pairs whose side a is one of the clumps it integrates (ClumpShares) and puts their
+// results in a part of the results of its own. Nothing is summed here: the per-clump sums
 // happen afterwards in pair order, so results are the same bits for any number of threads.
 //
 // A pair that is not touching has its history reset and no result (marked once, when it
 // separates; after a neighbour-list rebuild every pair is marked).
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -62,8 +62,8 @@ template <class Result>
 struct PairResults {
   static constexpr std::uint32_t kNone = 0xffffffffu;
   std::vector<std::uint32_t> slot;
-  // Room for every pair; the pass fills it from the front (sphere pairs: each thread from the
-  // front of its own part), so only the touching pairs' share of it is ever resident.
+  // Room for every pair; each thread of the pass fills its own part from the front, so only the
+  // touching pairs' share of it is ever resident.
   LazyArray<Result> results;
   std::size_t size() const { return slot.size(); }
   const Result* Of(std::size_t k) const { return slot[k] == kNone ? nullptr : &results[slot[k]]; }
@@ -88,6 +88,39 @@ struct SphereForces : PairResults<SphereResult> {
 
 using GeometryForces = PairResults<GeometryResult>;
 
+// How the clumps are shared among the threads of the force pass and of the dynamics stage
+// (dynamics::AdvanceClumps): thread t of a team of T takes the clumps [Begin(t), Begin(t + 1))
+// and, in the force pass, the pairs whose side a (of a geometry pair: whose clump) is one of
+// them, so that a clump's state, its pairs' history and their results are written and read on
+// one core. The shares are even until Rebalance has timed the threads, and then follow each
+// thread's measured speed: a thread slowed by the machine, or given the denser part of the bed,
+// hands clumps on. Results never depend on the shares.
+class ClumpShares {
+ public:
+  // The first clump of thread t's share in a team of `threads` over n clumps.
+  std::int32_t Begin(int t, int threads, std::int32_t n) const {
+    if (bounds_.size() == static_cast<std::size_t>(threads) + 1 && bounds_.back() == n) {
+      return bounds_[t];
+    }
+    return static_cast<std::int32_t>(std::int64_t{n} * t / threads);
+  }
+  // Seconds of work thread t did on its share (called by each thread for itself).
+  void AddBusy(int t, double seconds) {
+    if (static_cast<std::size_t>(t) < busy_.size()) busy_[t].seconds += seconds;
+  }
+  // Moves the shares half-way to those that would have made the threads' times since the last
+  // call equal. A team of another size, or another number of clumps, starts from even shares.
+  void Rebalance(int threads, std::int32_t n);
+  const std::vector<std::int32_t>& bounds() const { return bounds_; }
+
+ private:
+  struct alignas(64) Busy {
+    double seconds = 0;
+  };
+  std::vector<std::int32_t> bounds_;  // threads + 1 entries, from 0 to n
+  std::vector<Busy> busy_;            // per thread, since the last Rebalance
+};
+
 struct ForcePassStats {
   std::int64_t sphere_contacts = 0;
   std::int64_t geometry_contacts = 0;
@@ -101,11 +134,13 @@ class ForcePass {
   // `models[c]` evaluates interaction class c.
   explicit ForcePass(std::vector<const ContactModel*> models);
 
+  // With `shares`, the threads take the clumps' pairs by those shares and report their time
+  // to it; without, even shares.
   ForcePassStats Run(const particles::ParticleStore& store,
                      std::span<const geometry::Geometry> geometries,
                      const collision::NeighborList& list, double dt, HistoryStore& sphere_history,
                      HistoryStore& geometry_history, SphereForces& sphere_forces,
-                     GeometryForces& geometry_forces) const;
+                     GeometryForces& geometry_forces, ClumpShares* shares = nullptr) const;
 
   // Elastic energy stored in the touching contacts of the last Run [J] (ContactModel::
   // StoredEnergy; NaN if a model cannot tell).

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "seedbed/dynamics/rolling_resistance.h"
@@ -213,28 +214,37 @@ AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
                            const contact::SphereForces& sphere_forces,
                            const contact::GeometryForces& geometry_forces, const Vec3& gravity,
                            double dt, const AdvanceChecks& checks, particles::ParticleStore& store,
-                           PairRuns* runs) {
+                           PairRuns* runs, contact::ClumpShares* shares) {
   const int n = static_cast<int>(store.NumClumps());
   const std::vector<Vec3>* ref = checks.sphere_reference;
   const bool have_ref = ref && ref->size() == store.NumSpheres();
   int moved = have_ref ? 0 : 1;
   int exited = 0;
-  // The runs are found again (by each thread, for its block) after a rebuild or when the number
-  // of threads changed; a team of another size than planned walks every pair.
+  // The runs are found again (by each thread, for its block) after a rebuild, when the number
+  // of threads changed or the shares moved; a team of another size than planned walks every
+  // pair.
   const int planned = n > 1000 ? omp_get_max_threads() : 1;
-  const bool stale = runs && planned > 1 &&
-                     (runs->generation != sphere_forces.generation ||
-                      runs->of_thread.size() != static_cast<std::size_t>(planned));
+  auto begin_of = [&](int t, int threads) {
+    return shares ? shares->Begin(t, threads, n) : static_cast<int>(std::int64_t{n} * t / threads);
+  };
+  std::vector<std::int32_t> bounds(planned + 1);
+  for (int t = 0; t <= planned; ++t) bounds[t] = begin_of(t, planned);
+  const bool stale =
+      runs && planned > 1 &&
+      (runs->generation != sphere_forces.generation ||
+       runs->of_thread.size() != static_cast<std::size_t>(planned) || runs->bounds != bounds);
   if (stale) {
     runs->generation = sphere_forces.generation;
     runs->of_thread.assign(planned, {});
+    runs->bounds = bounds;
   }
   const std::array<std::int32_t, 2> all = {0, static_cast<std::int32_t>(pairs.size())};
 #pragma omp parallel reduction(| : moved, exited) if (n > 1000)
   {
     // Each thread sums and moves its own block of clumps: no barrier between the two.
-    const std::int64_t threads = omp_get_num_threads(), t = omp_get_thread_num();
-    const int lo = static_cast<int>(n * t / threads), hi = static_cast<int>(n * (t + 1) / threads);
+    const auto start = std::chrono::steady_clock::now();
+    const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+    const int lo = begin_of(t, threads), hi = begin_of(t + 1, threads);
     std::span<const std::array<std::int32_t, 2>> my_runs(&all, 1);
     if (runs && threads > 1 && runs->of_thread.size() == static_cast<std::size_t>(threads)) {
       auto& mine = runs->of_thread[t];
@@ -272,6 +282,10 @@ AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
           exited = 1;
         }
       }
+    }
+    if (shares) {
+      shares->AddBusy(
+          t, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
   }
   return {moved != 0, exited != 0};

@@ -45,7 +45,8 @@ struct AdvanceFlags {
 // list (the pair results' generation) and thread count, so that a thread does not step through
 // the pairs of the other threads' clumps at every step.
 struct PairRuns {
-  std::int64_t generation = -1;  // of the pair results the runs were found for
+  std::int64_t generation = -1;      // of the pair results the runs were found for
+  std::vector<std::int32_t> bounds;  // the threads' first clumps the runs were found for
   std::vector<std::vector<std::array<std::int32_t, 2>>> of_thread;
 };
 
@@ -53,13 +54,14 @@ struct PairRuns {
 // results of each clump summed in pair order into store.force / store.torque / store.rolling,
 // the integration, the new sphere centres, and the checks the next step needs. With `runs`
 // (kept by the caller from step to step) each thread visits only the pairs of its clumps; the
-// sums are the same bits either way.
+// sums are the same bits either way. With `shares` (those the force pass used), the threads take
+// the clumps by them and report their time to them; without, even shares.
 AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
                            std::span<const collision::GeometryPair> gpairs,
                            const contact::SphereForces& sphere_forces,
                            const contact::GeometryForces& geometry_forces, const Vec3& gravity,
                            double dt, const AdvanceChecks& checks, particles::ParticleStore& store,
-                           PairRuns* runs = nullptr);
+                           PairRuns* runs = nullptr, contact::ClumpShares* shares = nullptr);
 
 // Free rotation of one body for dt: updates q (body -> world) with L fixed; inv_inertia holds the
 // inverse principal moments. Exposed for tests.

@@ -1,5 +1,7 @@
 #include "seedbed/dynamics/world.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -234,11 +236,14 @@ void World::Step() {
                        : list_.GeometryMoved(geometries_)  ? Kind::kGeometry
                                                            : Kind::kNone;
   if (rebuild != Kind::kNone) Rebuild(rebuild);
+  if (rebuild == Kind::kFull) {
+    shares_.Rebalance(omp_get_max_threads(), static_cast<std::int32_t>(store_.NumClumps()));
+  }
   times_.broadphase += Since(t0);
 
   t0 = Clock::now();
   stats_ = force_pass_.Run(store_, geometries_, list_, options_.dt, sphere_history_,
-                           geometry_history_, sphere_forces_, geometry_forces_);
+                           geometry_history_, sphere_forces_, geometry_forces_, &shares_);
   const double pass = Since(t0);
   const double busy = stats_.narrowphase_s + stats_.model_s;
   const double model_share = busy > 0 ? stats_.model_s / busy : 0;
@@ -269,7 +274,7 @@ void World::Step() {
   checks.periodic_axis = options_.periodic.axis;
   const AdvanceFlags flags =
       AdvanceClumps(list_.sphere_pairs(), list_.geometry_pairs(), sphere_forces_, geometry_forces_,
-                    options_.gravity, options_.dt, checks, store_, &pair_runs_);
+                    options_.gravity, options_.dt, checks, store_, &pair_runs_, &shares_);
   spheres_moved_ = flags.moved;
   if (flags.exited) HandleExits();
   ++step_;

@@ -166,6 +166,9 @@ class World {
   contact::SphereForces sphere_forces_;
   contact::GeometryForces geometry_forces_;
   PairRuns pair_runs_;  // which pairs each thread sums (AdvanceClumps)
+  // Which clumps each thread takes in the force pass and the dynamics stage; rebalanced from
+  // the threads' times at each rebuild of the sphere pairs.
+  contact::ClumpShares shares_;
   contact::ForcePassStats stats_;
   StageTimes times_;
   EnergyLedger ledger_;

@@ -101,9 +101,9 @@ TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {
 
 // The force pass keeps results for the touching pairs only: a pair has a result exactly when
 // its spheres overlap, the places are distinct and within the room of the list, the values of
-// each pair are the same bits on one, two and three threads (wherever they landed: each thread
-// fills a part of its own), also with three interaction classes, and a pair that separates loses
-// its result at the next pass.
+// each pair are the same bits on one, two and three threads and with uneven shares (wherever
+// they landed: each thread fills a part of its own), also with three interaction classes, and a
+// pair that separates loses its result at the next pass.
 TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
   for (int materials : {2, 1}) {
     SCOPED_TRACE(materials);
@@ -115,21 +115,30 @@ TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
     const contact::ForcePass pass(w.contact_setup().models);
     ASSERT_EQ(w.neighbor_list().sphere_ranges().size(), materials == 2 ? 3u : 1u);
     const int saved = omp_get_max_threads();
-    std::vector<contact::SphereForces> forces(3);
+    // One, two and three threads with even shares, and two threads with thread 0 given a
+    // quarter of the clumps.
+    const auto n = static_cast<std::int32_t>(w.store().NumClumps());
+    contact::ClumpShares skewed;
+    skewed.Rebalance(2, n);
+    skewed.AddBusy(0, 1.0);
+    skewed.AddBusy(1, 1e-3);
+    skewed.Rebalance(2, n);
+    ASSERT_LT(skewed.Begin(1, 2, n), 0.3 * n);
+    std::vector<contact::SphereForces> forces(4);
     std::int64_t contacts = 0;
-    for (int threads : {1, 2, 3}) {
-      omp_set_num_threads(threads);
+    for (int run = 0; run < 4; ++run) {
+      omp_set_num_threads(run < 3 ? run + 1 : 2);
       // Copies: the pass updates the histories.
       contact::HistoryStore sh = w.sphere_history(), gh = w.geometry_history();
       contact::GeometryForces geometry;
-      contacts = pass.Run(w.store(), w.geometries(), w.neighbor_list(), w.dt(), sh, gh,
-                          forces[threads - 1], geometry)
+      contacts = pass.Run(w.store(), w.geometries(), w.neighbor_list(), w.dt(), sh, gh, forces[run],
+                          geometry, run == 3 ? &skewed : nullptr)
                      .sphere_contacts;
     }
     omp_set_num_threads(saved);
     ASSERT_GT(contacts, 200) << "the bed must be in contact";
     const particles::ParticleStore& s = w.store();
-    std::vector<std::vector<char>> used(3, std::vector<char>(pairs.size(), 0));
+    std::vector<std::vector<char>> used(4, std::vector<char>(pairs.size(), 0));
     std::int64_t with_result = 0;
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       const auto& a = s.sphere_world[pairs[k].sphere_a];
@@ -141,13 +150,12 @@ TEST(Determinism, PairResultsAreThoseOfTheTouchingPairsOnly) {
       ++with_result;
       // One thread fills the results from the front.
       ASSERT_LT(forces[0].slot[k], static_cast<std::uint32_t>(contacts));
-      for (int t = 0; t < 3; ++t) {
+      for (int t = 0; t < 4; ++t) {
         const contact::SphereResult* r = forces[t].Of(k);
-        ASSERT_NE(r, nullptr) << "pair " << k << ", " << t + 1 << " threads";
+        ASSERT_NE(r, nullptr) << "pair " << k << ", run " << t;
         const std::uint32_t slot = forces[t].slot[k];
         ASSERT_LT(slot, pairs.size());
-        EXPECT_FALSE(used[t][slot])
-            << "two pairs share place " << slot << ", " << t + 1 << " threads";
+        EXPECT_FALSE(used[t][slot]) << "two pairs share place " << slot << ", run " << t;
         used[t][slot] = 1;
         EXPECT_EQ(std::memcmp(one, r, sizeof(contact::SphereResult)), 0) << "pair " << k;
       }
