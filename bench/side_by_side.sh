@@ -9,7 +9,6 @@ set -e
 REPEATS=${1:-3}
 OUT=out/bench
 mkdir -p $OUT
-export OMP_WAIT_POLICY=passive
 for scene in linear hertz eepa clumps; do
   [ $scene = clumps ] && [ ! -f bench/data/bed_clumps.csv ] && {
     echo "bench/data/bed_clumps.csv is missing: run bench/make_clump_bed.sh first"; continue; }
