@@ -162,6 +162,9 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
     return static_cast<std::int32_t>(at - gpairs.data());
   };
 
+  const ClumpShares even;
+  const ClumpShares& by = shares ? *shares : even;
+
 #pragma omp parallel reduction(+ : n_contacts, n_gcontacts, narrow_s, model_s) \
     reduction(max : max_rel) if (pairs.size() + gpairs.size() > 8 * kBlock)
   {
@@ -173,12 +176,8 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
     // which starts where the pairs of the threads before it end; the places do not depend on
     // the timing.
     const int threads = omp_get_num_threads(), me = omp_get_thread_num();
-    const std::int32_t c_lo =
-        shares ? shares->Begin(me, threads, n_clumps)
-               : static_cast<std::int32_t>(std::int64_t{n_clumps} * me / threads);
-    const std::int32_t c_hi =
-        shares ? shares->Begin(me + 1, threads, n_clumps)
-               : static_cast<std::int32_t>(std::int64_t{n_clumps} * (me + 1) / threads);
+    const std::int32_t c_lo = by.Begin(me, threads, n_clumps);
+    const std::int32_t c_hi = by.Begin(me + 1, threads, n_clumps);
     std::uint32_t place = 0, gplace = 0;
     for (const auto& r : ranges) place += static_cast<std::uint32_t>(split(r, c_lo) - r.begin);
     for (const auto& r : granges) gplace += static_cast<std::uint32_t>(gsplit(r, c_lo) - r.begin);

@@ -224,9 +224,9 @@ AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
   // of threads changed or the shares moved; a team of another size than planned walks every
   // pair.
   const int planned = n > 1000 ? omp_get_max_threads() : 1;
-  auto begin_of = [&](int t, int threads) {
-    return shares ? shares->Begin(t, threads, n) : static_cast<int>(std::int64_t{n} * t / threads);
-  };
+  const contact::ClumpShares even;
+  const contact::ClumpShares& by = shares ? *shares : even;
+  auto begin_of = [&](int t, int threads) { return by.Begin(t, threads, n); };
   std::vector<std::int32_t> bounds(planned + 1);
   for (int t = 0; t <= planned; ++t) bounds[t] = begin_of(t, planned);
   const bool stale =
