@@ -111,7 +111,6 @@ class ClumpShares {
   // Moves the shares half-way to those that would have made the threads' times since the last
   // call equal. A team of another size, or another number of clumps, starts from even shares.
   void Rebalance(int threads, std::int32_t n);
-  const std::vector<std::int32_t>& bounds() const { return bounds_; }
 
  private:
   struct alignas(64) Busy {

@@ -227,16 +227,22 @@ AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
   const contact::ClumpShares even;
   const contact::ClumpShares& by = shares ? *shares : even;
   auto begin_of = [&](int t, int threads) { return by.Begin(t, threads, n); };
-  std::vector<std::int32_t> bounds(planned + 1);
-  for (int t = 0; t <= planned; ++t) bounds[t] = begin_of(t, planned);
+  auto same_bounds = [&] {
+    if (runs->bounds.size() != static_cast<std::size_t>(planned) + 1) return false;
+    for (int t = 0; t <= planned; ++t) {
+      if (runs->bounds[t] != begin_of(t, planned)) return false;
+    }
+    return true;
+  };
   const bool stale =
       runs && planned > 1 &&
       (runs->generation != sphere_forces.generation ||
-       runs->of_thread.size() != static_cast<std::size_t>(planned) || runs->bounds != bounds);
+       runs->of_thread.size() != static_cast<std::size_t>(planned) || !same_bounds());
   if (stale) {
     runs->generation = sphere_forces.generation;
     runs->of_thread.assign(planned, {});
-    runs->bounds = bounds;
+    runs->bounds.resize(planned + 1);
+    for (int t = 0; t <= planned; ++t) runs->bounds[t] = begin_of(t, planned);
   }
   const std::array<std::int32_t, 2> all = {0, static_cast<std::int32_t>(pairs.size())};
 #pragma omp parallel reduction(| : moved, exited) if (n > 1000)
