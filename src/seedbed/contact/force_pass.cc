@@ -281,10 +281,8 @@ void ClumpShares::Rebalance(int threads, std::int32_t n) {
   const bool timed = bounds_.size() == team + 1 && bounds_.back() == n && busy_.size() == team &&
                      std::all_of(busy_.begin(), busy_.end(), [](Busy b) { return b.seconds > 0; });
   if (!timed || threads < 2) {
-    bounds_.clear();
-    std::vector<std::int32_t> even(team + 1);
-    for (int t = 0; t <= threads; ++t) even[t] = Begin(t, threads, n);
-    bounds_ = std::move(even);
+    bounds_.resize(team + 1);
+    for (int t = 0; t <= threads; ++t) bounds_[t] = EvenBegin(t, threads, n);
     busy_.assign(team, Busy{});
     return;
   }

@@ -102,6 +102,10 @@ class ClumpShares {
     if (bounds_.size() == static_cast<std::size_t>(threads) + 1 && bounds_.back() == n) {
       return bounds_[t];
     }
+    return EvenBegin(t, threads, n);
+  }
+  // The same with even shares.
+  static std::int32_t EvenBegin(int t, int threads, std::int32_t n) {
     return static_cast<std::int32_t>(std::int64_t{n} * t / threads);
   }
   // Seconds of work thread t did on its share (called by each thread for itself).
