@@ -37,6 +37,7 @@ Progress::~Progress() {
 }
 
 void Progress::Update(double done, const std::string& extra) {
+  done_ = done;
   auto now = std::chrono::steady_clock::now();
   double since = std::chrono::duration<double>(now - last_draw_).count();
   if (since < (tty_ ? 0.2 : log_interval_s_)) return;
@@ -46,7 +47,7 @@ void Progress::Update(double done, const std::string& extra) {
 
 void Progress::Finish(const std::string& extra) {
   if (finished_) return;
-  Draw(total_, extra, true);
+  Draw(done_, extra, true);
   finished_ = true;
 }
 
@@ -62,8 +63,10 @@ void Progress::Draw(double done, const std::string& extra, bool final) {
   bar.resize(kWidth, '.');
   char line[512];
   if (final) {
-    std::snprintf(line, sizeof line, "%s [%s] %.0f %s in %s (%.3g %s/s) %s", label_.c_str(),
-                  bar.c_str(), done, unit_.c_str(), FormatDuration(elapsed).c_str(), rate,
+    char of[64] = "";
+    if (done < total_) std::snprintf(of, sizeof of, " of %.0f", total_);
+    std::snprintf(line, sizeof line, "%s [%s] %.0f%s %s in %s (%.3g %s/s) %s", label_.c_str(),
+                  bar.c_str(), done, of, unit_.c_str(), FormatDuration(elapsed).c_str(), rate,
                   unit_.c_str(), extra.c_str());
   } else {
     std::snprintf(line, sizeof line, "%s [%s] %5.1f%% %.0f/%.0f %s, %.3g %s/s, ETA %s %s",

@@ -18,7 +18,9 @@ class Progress {
 
   // Reports that `done` units are complete; cheap enough to call every step.
   void Update(double done, const std::string& extra = "");
-  // Final line with the total wall time.
+  // Final line with the units done by the last Update and the total wall time; when that is
+  // short of the total (a run stopped by a signal, a settling that ended early) it says so
+  // ("1200 of 26455 steps").
   void Finish(const std::string& extra = "");
 
  private:
@@ -27,6 +29,7 @@ class Progress {
   std::string label_;
   std::string unit_;
   double total_;
+  double done_ = 0;
   double log_interval_s_;
   bool tty_;
   bool finished_ = false;
