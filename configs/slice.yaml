@@ -1,17 +1,17 @@
 # The default representative slice of the paper's soil bin (SPEC section 4): 0.8 m of travel,
-# 0.07 m across the roller axis (periodic: forces are scaled to the 1100 mm roller) and 0.3 m of
-# soil; the five fragment-soil clods at scale 0.6-1.5; EEPA with the paper's parameters; seven
-# probes. docs/convergence.md is the study behind these sizes (a 0.14 m wide slice gave the same
-# SC within 2 %; 0.3 m of soil keeps the probe tips 80 mm above the floor at h = 120 mm, where
-# 0.2 m put them through it; the study is not complete). The paper's full bin is
-# configs/full_bin.yaml.
+# 0.07 m across the roller axis (periodic: forces are scaled to the 1100 mm roller) and the
+# paper's 0.4 m of soil; the five fragment-soil clods at scale 0.6-1.5; EEPA with the paper's
+# parameters; seven probes. docs/convergence.md is the study behind these sizes: at h = 120 mm a
+# floor 0.3 m down raised Fn0 by a fifth (six beds of each depth), while at h = 40 mm the two
+# depths gave the same Fn0; the width and the length are not yet decided on enough beds. The
+# paper's full bin is configs/full_bin.yaml.
 #   seedbed bed configs/slice.yaml --out out/slice/bed.h5
 #   seedbed compact configs/slice.yaml --bed out/slice/bed.h5 --speed 1.0 --depth 40 --out out/slice/pass.h5
 seed: 1
 bed:
   length_m: 0.8
   width_m: 0.07
-  depth_m: 0.3
+  depth_m: 0.4
 materials:
   soil: {density: 2600, shear_modulus: 1.0e6, poisson_ratio: 0.28}
   steel: {density: 7850, youngs_modulus: 2.0e11, poisson_ratio: 0.3}

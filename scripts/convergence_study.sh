@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The convergence study of docs/convergence.md, at v = 1.0 m/s and h = 40 (and 100) mm: the
-# default slice (configs/slice.yaml: 0.8 x 0.07 x 0.3 m, 7 probes) against a shallower one and,
+# 0.3 m slice (`base`: configs/slice.yaml, 0.8 x 0.07 m and 7 probes, with 0.3 m of soil, the
+# default until the study moved it to the paper's 0.4 m) against a deeper and a shallower one and,
 # at that shallower depth (0.2 m), a wider, a longer slice, a smaller time step and another
 # random bed; and the same slices with the paper's 19 probes, which stand too close together in
 # a slice. Writes out/convergence/ and prints the table.
@@ -18,26 +19,29 @@ out=${OUT:-out/convergence}
 mkdir -p "$out"
 p19="--set probes.count=19"
 shallow="--set bed.depth_m=0.2"
+# Every variant names its depth, so that a variant stays the same slice whatever the default.
+d03="--set bed.depth_m=0.3"
 declare -A variants=(
-  [base]=""
+  [base]="$d03"
   [shallow]="$shallow"
   [shallow_wide2]="$shallow --set bed.width_m=0.14"
   [shallow_long]="$shallow --set bed.length_m=1.2"
   [shallow_wide]="$shallow --set bed.width_m=0.105"
   # Another pluviation of the 0.2 m bed: the scatter between bed realisations.
   [shallow_seed2]="$shallow --set seed=2"
-  [base_dt2]="--set time_step.steps_per_contact=40"
-  [base_dt4]="--set time_step.steps_per_contact=80"
-  [base_dt_rayleigh]="--set time_step.steps_per_contact=10"
-  [base_seed2]="--set seed=2"
-  [base_probe_dt]="--set probes.time_step=probe_speed"
+  [base_dt2]="$d03 --set time_step.steps_per_contact=40"
+  [base_dt4]="$d03 --set time_step.steps_per_contact=80"
+  [base_dt_rayleigh]="$d03 --set time_step.steps_per_contact=10"
+  [base_seed2]="$d03 --set seed=2"
+  [base_probe_dt]="$d03 --set probes.time_step=probe_speed"
   [shallow_probe_dt]="$shallow --set probes.time_step=probe_speed"
   [shallow_long_probe_dt]="$shallow --set bed.length_m=1.2 --set probes.time_step=probe_speed"
   # The same pass with the roller starting 1 um further back: another realisation of the
   # chaotic pass, which measures the scatter of Fn0 and SC at fixed settings.
-  [base_approach1um]="--set roller.approach_m=0.020001"
+  [base_approach1um]="$d03 --set roller.approach_m=0.020001"
+  # The paper's bin depth: the default slice since the depth result (docs/convergence.md).
   [deep]="--set bed.depth_m=0.4"
-  [base_p19]="$p19"
+  [base_p19]="$d03 $p19"
   [shallow_p19]="$shallow $p19"
   [shallow_dt2_p19]="$shallow $p19 --set time_step.steps_per_contact=40"
   [shallow_seed2_p19]="$shallow $p19 --set seed=2"
