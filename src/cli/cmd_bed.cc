@@ -29,7 +29,7 @@ void AddBedCommand(CLI::App& app) {
     Config root = Config::LoadFile(args->config.path, args->config.overrides);
     const scenario::BedReport r = scenario::MakeBed(root, args->out, args->resume);
     if (r.stopped) return;  // MakeBed said how to resume; there is no bed file yet
-    std::printf("bed: %s\n", r.Describe().c_str());
+    PrintResult("bed: " + r.Describe());
     std::printf("output: %s\n", args->out.c_str());
   });
 }

@@ -47,7 +47,7 @@ void AddCompactCommand(CLI::App& app) {
     const scenario::CompactionResult r =
         scenario::RunCompaction(root, args->bed, args->speed, args->depth, args->out, args->resume);
     if (r.stopped) return;  // the checkpoint to resume from is all it wrote
-    std::printf("compact: %s\n", r.Describe().c_str());
+    PrintResult("compact: " + r.Describe());
     std::printf("output: %s\n", args->out.c_str());
     if (!args->plot.empty() && !scenario::RunContext::Interrupted()) {
       for (const auto& png : scenario::PlotPass(args->out, args->plot)) log::Info("wrote ", png);

@@ -40,7 +40,7 @@ void Run(const SweepArgs& args) {
       std::printf("%10s %9s %9s %8s  %s\n", "-", "-", "-", "-", p.message.c_str());
     }
   }
-  std::printf("sweep: %s\n", r.Describe().c_str());
+  PrintResult("sweep: " + r.Describe());
   if (r.interrupted) return;
   std::printf("output: %s, %s\n", r.paths.out.c_str(), r.paths.csv.c_str());
   if (!args.plot.empty()) {

@@ -18,6 +18,10 @@ void AddConfigArgs(CLI::App& sub, ConfigArgs& args, bool required = true);
 void AddThreadsOption(CLI::App& sub, int& threads);
 // Sets the OpenMP thread count (0 = leave the default).
 void ApplyThreads(int threads);
+// Prints a command's result line on stdout, where scripts read it. The library has already
+// logged the same line to stderr; when stdout and stderr are one file (a terminal, `>log 2>&1`,
+// a sweep worker's log) and info messages are shown, the line is not printed a second time.
+void PrintResult(const std::string& line);
 
 void AddControlCommand(CLI::App& app);
 void AddFuzzyEvalCommand(CLI::App& app);

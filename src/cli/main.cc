@@ -1,6 +1,8 @@
 // seedbed: the command-line program. Exit codes: 0 success, 1 usage error, 2 bad input
 // (seedbed::Error), 3 internal error.
 #include <omp.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdio>
 
@@ -27,6 +29,22 @@ void AddThreadsOption(CLI::App& sub, int& threads) {
 
 void ApplyThreads(int threads) {
   if (threads > 0) omp_set_num_threads(threads);
+}
+
+namespace {
+
+bool SameFile(int a, int b) {
+  struct stat sa {};
+  struct stat sb {};
+  return ::fstat(a, &sa) == 0 && ::fstat(b, &sb) == 0 && sa.st_dev == sb.st_dev &&
+         sa.st_ino == sb.st_ino;
+}
+
+}  // namespace
+
+void PrintResult(const std::string& line) {
+  if (log::GetLevel() >= log::Level::kInfo && SameFile(STDOUT_FILENO, STDERR_FILENO)) return;
+  std::printf("%s\n", line.c_str());
 }
 
 }  // namespace seedbed::cli

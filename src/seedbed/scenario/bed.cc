@@ -328,8 +328,6 @@ BedReport MakeBed(const Config& root, const std::string& out, bool resume) {
     return report;
   }
   // The bed file: a checkpoint of the settled packing with the report.
-  const sensors::Recorder& recorder = context.recorder();
-  (void)recorder;
   io::WriteCheckpoint(out, world, {scene->config().Dump(), scene->seed(), "bed"},
                       [&](io::Group& extra) {
                         io::Group s = extra.CreateGroup("scenario");

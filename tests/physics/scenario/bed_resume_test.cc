@@ -2,7 +2,8 @@
 // makes the same bed, to the bit, as one uninterrupted run: the clods of the later batches, the
 // settling and the contact history. The time step of a bed is derived from its first batch of
 // clods, so a resumed run must take it from the checkpoint (it once compared the checkpoint's
-// time step with the provisional one of an empty scene and refused to resume).
+// time step with the provisional one of an empty scene and refused to resume). Its result line
+// reaches stdout and the log, and is printed once when the two are one file.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -36,6 +37,12 @@ BedState Read(const std::string& file) {
   return s;
 }
 
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
 TEST(BedResume, CtrlCThenResumeGivesTheBitsOfAnUninterruptedBed) {
   TempDir dir;
   const std::string config = dir.File("bed.yaml");
@@ -48,6 +55,10 @@ TEST(BedResume, CtrlCThenResumeGivesTheBitsOfAnUninterruptedBed) {
   const auto r =
       RunSeedbed({"bed", config, "--set", every, "--threads", "1", "--out", whole}, dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The result line goes to stdout for scripts and is logged to stderr.
+  const std::string result = "; solid fraction ";
+  EXPECT_EQ(Count(r.out, result), 1) << r.out;
+  EXPECT_EQ(Count(r.err, result), 1) << r.err;
 
   const std::string out = dir.File("resumed.h5");
   const std::string checkpoint = dir.File("resumed.run.checkpoint.h5");
@@ -63,10 +74,14 @@ TEST(BedResume, CtrlCThenResumeGivesTheBitsOfAnUninterruptedBed) {
   EXPECT_EQ(stopped.find("output: "), std::string::npos) << "a stopped bed names no output\n"
                                                          << stopped;
 
-  const auto resumed = RunSeedbed(
-      {"bed", config, "--set", every, "--threads", "1", "--out", out, "--resume"}, dir.path());
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_NE(resumed.err.find("resuming from"), std::string::npos) << resumed.err;
+  // stdout and stderr to one file, as on a terminal: the result line once, not twice.
+  const auto resumed =
+      RunSeedbed({"bed", config, "--set", every, "--threads", "1", "--out", out, "--resume"},
+                 dir.path(), {}, /*combined=*/true);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
+  EXPECT_NE(resumed.out.find("resuming from"), std::string::npos) << resumed.out;
+  EXPECT_EQ(Count(resumed.out, result), 1) << resumed.out;
+  EXPECT_NE(resumed.out.find("output: " + out), std::string::npos) << resumed.out;
   ASSERT_TRUE(fs::exists(out));
 
   const BedState a = Read(whole), b = Read(out);
