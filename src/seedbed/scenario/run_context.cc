@@ -100,6 +100,11 @@ RunContext::RunContext(Scene& scene, const OutputOptions& output,
   if (resumed_) {
     io::H5File cp = io::H5File::OpenRead(checkpoint);
     recorder_->Restore(cp.OpenGroup("extra/recorder"));
+    if (cp.Exists("extra/run")) {
+      const io::Group run = cp.OpenGroup("extra/run");
+      summary_.steps = run.Attribute<std::int64_t>("steps");
+      summary_.wall_s = run.Attribute<double>("wall_s");
+    }
     if (!std::filesystem::exists(output_.file)) {
       Fail(output_.file, ": missing; it is needed to resume from ", checkpoint);
     }
@@ -194,6 +199,9 @@ void RunContext::WriteCheckpointNow() {
                       {scene_.config().Dump(), scene_.seed(), kind_}, [&](io::Group& extra) {
                         io::Group r = extra.CreateGroup("recorder");
                         recorder_->Save(r);
+                        io::Group run = extra.CreateGroup("run");
+                        run.SetAttribute("steps", summary_.steps);
+                        run.SetAttribute("wall_s", summary_.wall_s);
                         if (save_extra) {
                           io::Group s = extra.CreateGroup("scenario");
                           save_extra(s);
@@ -210,7 +218,17 @@ bool RunContext::Advance(double end_time, const std::string& label,
       steps >= 0 ? steps
                  : std::max<std::int64_t>(0, std::llround((end_time - world.time()) / world.dt()));
   Progress progress(label, static_cast<double>(total));
-  const auto t0 = std::chrono::steady_clock::now();
+  // The steps and wall time so far go into the summary before each checkpoint, so that a run
+  // resumed from it reports the whole run.
+  auto t_mark = std::chrono::steady_clock::now();
+  std::int64_t done_mark = 0;
+  auto account = [&](std::int64_t steps_done) {
+    const auto now = std::chrono::steady_clock::now();
+    summary_.wall_s += std::chrono::duration<double>(now - t_mark).count();
+    summary_.steps += steps_done - done_mark;
+    t_mark = now;
+    done_mark = steps_done;
+  };
   bool interrupted = false;
   std::int64_t done = 0;
   for (; done < total; ++done) {
@@ -219,6 +237,7 @@ bool RunContext::Advance(double end_time, const std::string& label,
     MaybeSnapshot(false);
     const bool more = !after_step || after_step(world);
     if (output_.checkpoint_interval_s > 0 && world.time() + 0.5 * world.dt() >= next_checkpoint_) {
+      account(done + 1);
       WriteCheckpointNow();
       next_checkpoint_ += output_.checkpoint_interval_s;
     }
@@ -233,8 +252,7 @@ bool RunContext::Advance(double end_time, const std::string& label,
       break;
     }
   }
-  summary_.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  summary_.steps += done;
+  account(done);
   summary_.simulated_s = world.time();
   summary_.spheres = world.store().NumSpheres();
   summary_.clumps = world.store().NumClumps();

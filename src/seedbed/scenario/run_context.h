@@ -76,6 +76,7 @@ class RunContext {
   io::H5File& file() { return *file_; }
   sensors::Recorder& recorder() { return *recorder_; }
   bool resumed() const { return resumed_; }
+  // Steps and wall time of the whole run: a resumed run adds those its checkpoint carries.
   const RunSummary& summary() const { return summary_; }
   // The closing summary line (after Finish).
   const std::string& summary_line() const { return summary_line_; }

@@ -1,7 +1,8 @@
 // `seedbed compact` stopped with Ctrl-C in its probe phase and continued with --resume gives
 // the bits of an uninterrupted pass, with the probe phase on its own time step
 // (probes.time_step: probe_speed, scenario/compaction.h): the checkpoint holds a step other than
-// the roller phase's, and the resumed run must continue with it.
+// the roller phase's, and the resumed run must continue with it. The resumed pass reports the
+// steps of the whole pass.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -23,6 +24,8 @@ using seedbed::testing::RunSeedbed;
 struct PassState {
   std::vector<double> fn, probe_force, sc;
   double probe_dt = 0, dt = 0;
+  std::int64_t steps = 0, summary_steps = 0;
+  double wall_s = 0;
 };
 
 PassState Read(const std::string& file) {
@@ -33,6 +36,9 @@ PassState Read(const std::string& file) {
   s.sc = f.ReadArray<double>("compaction/probes/SC").data;
   s.probe_dt = f.OpenGroup("compaction").Attribute<double>("probe_dt_s");
   s.dt = f.OpenGroup("input").Attribute<double>("dt_s");
+  s.steps = f.OpenGroup("compaction").Attribute<std::int64_t>("steps");
+  s.wall_s = f.OpenGroup("compaction").Attribute<double>("wall_s");
+  s.summary_steps = f.OpenGroup("summary").Attribute<std::int64_t>("steps");
   return s;
 }
 
@@ -101,6 +107,12 @@ TEST(CompactResume, CtrlCInTheProbePhaseThenResumeGivesTheBitsOfAnUninterruptedP
   EXPECT_EQ(a.fn, b.fn);
   EXPECT_EQ(a.probe_force, b.probe_force);
   EXPECT_EQ(a.sc, b.sc);
+  // The resumed pass reports the steps of the whole pass, not those after the resume.
+  EXPECT_GT(a.steps, 0);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.summary_steps, b.summary_steps);
+  EXPECT_EQ(a.steps, a.summary_steps);
+  EXPECT_GT(b.wall_s, 0);
 }
 
 }  // namespace
