@@ -934,6 +934,8 @@ void WriteMerged(const Setup& s, const Prepared& prep, const SweepResult& result
     summary.SetAttribute("jobs", result.jobs);
     summary.SetAttribute("threads_per_point", result.threads);
     summary.SetAttribute("wall_s", result.wall_s);
+    summary.SetAttribute("total_wall_s", result.total_wall_s);
+    summary.SetAttribute("invocations", result.invocations);
     summary.SetAttribute("line", result.Describe());
   });
 
@@ -968,12 +970,15 @@ int SweepResult::Count(PointStatus status) const {
 }
 
 std::string SweepResult::Describe() const {
-  return StrCat(points.size(), " points: ", Count(PointStatus::kDone), " done, ",
-                Count(PointStatus::kFailed), " failed, ",
-                Count(PointStatus::kPending) + Count(PointStatus::kStopped), " to run; ", ranks,
-                ranks == 1 ? " rank x " : " ranks x ", jobs, jobs == 1 ? " job x " : " jobs x ",
-                threads, threads == 1 ? " thread" : " threads", "; ", FormatDuration(wall_s),
-                interrupted ? " (stopped: resume with --resume)" : "");
+  return StrCat(
+      points.size(), " points: ", Count(PointStatus::kDone), " done, ", Count(PointStatus::kFailed),
+      " failed, ", Count(PointStatus::kPending) + Count(PointStatus::kStopped), " to run; ", ranks,
+      ranks == 1 ? " rank x " : " ranks x ", jobs, jobs == 1 ? " job x " : " jobs x ", threads,
+      threads == 1 ? " thread" : " threads", "; ", FormatDuration(wall_s),
+      invocations > 1
+          ? StrCat(" (", FormatDuration(total_wall_s), " over ", invocations, " invocations)")
+          : std::string(),
+      interrupted ? " (stopped: resume with --resume)" : "");
 }
 
 namespace {
@@ -1039,6 +1044,25 @@ SweepResult RunSweep(const Config& root, const SweepOptions& options) {
 }
 
 namespace {
+
+// The wall time and count of the invocations before this one, from the merged file they left
+// (a file without them, from an older version, counts as one invocation of its wall_s).
+void AddEarlierInvocations(const std::string& out, bool resume, SweepResult& result) {
+  result.total_wall_s = result.wall_s;
+  result.invocations = 1;
+  if (!resume || !fs::exists(out)) return;
+  try {
+    io::H5File f = io::H5File::OpenRead(out);
+    const io::Group g = f.OpenGroup("summary");
+    result.total_wall_s += g.HasAttribute("total_wall_s") ? g.Attribute<double>("total_wall_s")
+                                                          : g.Attribute<double>("wall_s");
+    result.invocations += g.HasAttribute("invocations")
+                              ? static_cast<int>(g.Attribute<std::int64_t>("invocations"))
+                              : 1;
+  } catch (const std::exception& e) {
+    log::Warning("sweep: ", out, ": no earlier wall time (", e.what(), "); counting this run only");
+  }
+}
 
 SweepResult RunOnRanks(const Mpi& mpi, Setup& s, const SweepOptions& options,
                        std::chrono::steady_clock::time_point t0) {
@@ -1146,6 +1170,7 @@ SweepResult RunOnRanks(const Mpi& mpi, Setup& s, const SweepOptions& options,
   result.interrupted = std::any_of(stopped.begin(), stopped.end(), [](int x) { return x != 0; });
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (mpi.rank() == 0) {
+    AddEarlierInvocations(s.paths.out, options.resume, result);
     WriteMerged(s, prep, result);
     log::Info("sweep: ", result.Describe());
     log::Info("sweep: wrote ", s.paths.out, " and ", s.paths.csv);

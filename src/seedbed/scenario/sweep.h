@@ -114,8 +114,12 @@ struct SweepResult {
   int rank = 0;                    // of this process (0 without MPI)
   int ranks = 1;
   int jobs = 1;
-  int threads = 1;  // OpenMP threads per point
-  double wall_s = 0;
+  int threads = 1;    // OpenMP threads per point
+  double wall_s = 0;  // of this invocation
+  // Of every invocation that wrote the merged file (a resumed sweep adds the earlier ones) and
+  // their number; set on rank 0.
+  double total_wall_s = 0;
+  int invocations = 1;
   bool interrupted = false;
   int Count(PointStatus status) const;
   std::string Describe() const;

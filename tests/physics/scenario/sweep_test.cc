@@ -61,9 +61,10 @@ const std::vector<std::string> kInput = {"config", "seed", "seedbed_version", "b
 const std::vector<std::string> kBedAttributes = {
     "file",           "surface_height_m", "clumps", "spheres", "bulk_density_kg_m3",
     "solid_fraction", "description"};
-const std::vector<std::string> kSummary = {"points",   "done",  "failed", "pending",
-                                           "complete", "ranks", "jobs",   "threads_per_point",
-                                           "wall_s",   "line"};
+const std::vector<std::string> kSummary = {
+    "points",   "done",         "failed",      "pending",
+    "complete", "ranks",        "jobs",        "threads_per_point",
+    "wall_s",   "total_wall_s", "invocations", "line"};
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
@@ -163,6 +164,8 @@ TEST(Sweep, ResumeSkipsFinishedPointsAndRecordsAFailingPoint) {
   // Nothing left to run: every point is found finished, with the same results.
   const SweepResult again = RunSweep(TinyConfig(), o);
   ASSERT_EQ(again.Count(PointStatus::kDone), 3);
+  EXPECT_EQ(again.invocations, 1);  // the first to write this merged file
+  EXPECT_EQ(again.total_wall_s, again.wall_s);
   for (const auto& p : again.points) EXPECT_FALSE(p.ran) << p.name;
   const SweepResult shared = TinySweep();
   for (std::size_t i = 0; i < 3; ++i)
@@ -194,6 +197,12 @@ TEST(Sweep, ResumeSkipsFinishedPointsAndRecordsAFailingPoint) {
   EXPECT_EQ(f.OpenGroup("results").ReadVector<double>("depth_mm"),
             (std::vector<double>{10, 20, 30}));
   EXPECT_EQ(f.OpenGroup("summary").Attribute<std::int64_t>("complete"), 1);
+  // The wall time of the sweep adds up over its invocations.
+  EXPECT_EQ(grown.invocations, 2);
+  EXPECT_EQ(grown.total_wall_s, again.wall_s + grown.wall_s);
+  EXPECT_EQ(f.OpenGroup("summary").Attribute<std::int64_t>("invocations"), 2);
+  EXPECT_EQ(f.OpenGroup("summary").Attribute<double>("total_wall_s"), grown.total_wall_s);
+  EXPECT_NE(grown.Describe().find("over 2 invocations"), std::string::npos) << grown.Describe();
   f.Close();
   EXPECT_EQ(calibration::ReadSweepCsv(dir.File("sweep.csv")).Size(), 3u);
 
