@@ -278,8 +278,9 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
 
 void ClumpShares::Rebalance(int threads, std::int32_t n) {
   const auto team = static_cast<std::size_t>(threads);
-  const bool timed = bounds_.size() == team + 1 && bounds_.back() == n && busy_.size() == team &&
-                     std::all_of(busy_.begin(), busy_.end(), [](Busy b) { return b.seconds > 0; });
+  const bool timed =
+      bounds_.size() == team + 1 && bounds_.back() == n && busy_.size() == team &&
+      std::all_of(busy_.begin(), busy_.end(), [](const Busy& b) { return b.seconds > 0; });
   if (!timed || threads < 2) {
     bounds_.resize(team + 1);
     for (int t = 0; t <= threads; ++t) bounds_[t] = EvenBegin(t, threads, n);
