@@ -1,13 +1,22 @@
 #!/usr/bin/python3
 """Table of the convergence study (scripts/convergence_study.sh): Fn0 and SC of every variant
 and their change against the base slice with the same number of probes, with the probes'
-standard error of SC."""
+standard error of SC.
+  convergence_table.py [OUT] [--earlier CSV]
+--earlier adds the per-bed results recorded in CSV (docs/data/convergence_beds.csv: the passes
+of earlier sessions, whose files are gone) to those of the seeded passes found in OUT; a pass
+in OUT replaces the row of the same variant, seed and depth."""
+import argparse
+import csv
 import math
-import sys
 
 import h5py
 
-out = sys.argv[1] if len(sys.argv) > 1 else "out/convergence"
+parser = argparse.ArgumentParser()
+parser.add_argument("out", nargs="?", default="out/convergence")
+parser.add_argument("--earlier", help="CSV of per-bed results: variant,seed,depth_mm,Fn0_N,SC_kPa")
+args = parser.parse_args()
+out = args.out
 names = ["base", "base_approach1um", "base_probe_dt", "base_dt_rayleigh", "base_dt2", "base_dt4",
          "base_seed2", "deep",
          "shallow", "shallow_probe_dt", "shallow_long_probe_dt", "shallow_wide", "shallow_wide2",
@@ -94,6 +103,16 @@ for path in sorted(glob.glob(f"{out}/*_s[0-9]*.h*.h5")):
     except (OSError, KeyError):
         continue
     seeded.setdefault((name, depth), []).append(row)
+if args.earlier:
+    with open(args.earlier) as f:
+        for r in csv.DictReader(line for line in f if not line.startswith("#")):
+            key = (r["variant"], int(r["depth_mm"]))
+            seed = int(r["seed"])
+            if any(x["seed"] == seed for x in seeded.get(key, [])):
+                continue  # the pass in OUT stands
+            seeded.setdefault(key, []).append(dict(seed=seed, Fn0=float(r["Fn0_N"]),
+                                                   SC=float(r["SC_kPa"]), spheres=None,
+                                                   density=None))
 
 def summary(values):
     mean = statistics.fmean(values)
@@ -120,11 +139,12 @@ if seeded:
             if len(rows) > 1 and not math.isnan(b[0][2]):  # the standard error of the change
                 dF += f" ± {100 * math.hypot(fse, b[0][2]) / b[0][0]:.1f} %"
                 dS += f" ± {100 * math.hypot(sse, b[1][2]) / b[1][0]:.1f} %"
-        dens = statistics.fmean(r["density"] for r in rows)
-        spheres = statistics.fmean(r["spheres"] for r in rows)
+        def known(key):  # the mean over the beds whose files are in OUT
+            v = [r[key] for r in rows if r[key] is not None]
+            return f"{statistics.fmean(v):.0f}" if v else ""
         def num(x):
             return "" if math.isnan(x) else f"{x:.0f}"
-        print(f"| {name} | {depth} | {len(rows)} | {spheres:.0f} | {dens:.0f} | "
+        print(f"| {name} | {depth} | {len(rows)} | {known('spheres')} | {known('density')} | "
               f"{', '.join('%.0f' % r['Fn0'] for r in rows)} | {fm:.0f} | {num(fsd)} | {num(fse)} | "
               f"{dF} | {', '.join('%.0f' % r['SC'] for r in rows)} | {sm:.0f} | {num(ssd)} | "
               f"{num(sse)} | {dS} |")
