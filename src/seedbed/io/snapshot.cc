@@ -159,6 +159,7 @@ void SnapshotWriter::Write(const dynamics::World& world) {
 }
 
 void SnapshotWriter::WriteSidecars() {
+  std::vector<XdmfParticles> specs;
   for (std::size_t k = 0; k < segments_.size(); ++k) {
     const Segment& seg = *segments_[k];
     if (seg.sphere_position.Frames() == 0) continue;
@@ -169,9 +170,12 @@ void SnapshotWriter::WriteSidecars() {
                        {"clump_type", "/" + seg.spheres + "/clump_type"},
                        {"velocity", "/" + seg.spheres + "/velocity"},
                        {"speed", "/" + seg.spheres + "/speed"}};
-    file_.Flush();
-    WriteXdmf(xdmf_base_ + Suffix(k) + ".xdmf", file_, spec);
+    specs.push_back(std::move(spec));
   }
+  if (specs.empty()) return;
+  specs.front().grid_name = "spheres";
+  file_.Flush();
+  WriteXdmf(xdmf_base_ + ".xdmf", file_, specs);
 }
 
 }  // namespace seedbed::io

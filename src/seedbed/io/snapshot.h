@@ -11,9 +11,10 @@
 //   /particles/spheres/box           H5MD box (edges, boundary)
 //
 // An H5MD element has a fixed particle count. When clumps are added or removed, the following
-// frames go to new groups spheres_1, clumps_1, ... and a sidecar <name>_1.xdmf.
-// ParaView: open <name>.xdmf, representation "Point Gaussian", scale by "radius", colour by
-// "speed" or "clump_type".
+// frames go to new groups spheres_1, clumps_1, ...; the one sidecar <name>.xdmf holds the frames
+// of every group in time order, each with its own sphere count (a pluviated bed plays from the
+// first rain to the settled bed). ParaView: open <name>.xdmf, representation "Point Gaussian",
+// scale by "radius", colour by "speed" or "clump_type".
 #pragma once
 
 #include <memory>
@@ -37,7 +38,7 @@ class SnapshotWriter {
 
   void Write(const dynamics::World& world);
   std::size_t frames() const { return frames_; }
-  // Writes the sidecar(s) for everything written so far.
+  // Writes the sidecar for everything written so far.
   void WriteSidecars();
 
  private:

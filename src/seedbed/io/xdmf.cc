@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <span>
 #include <sstream>
 
 #include "seedbed/core/error.h"
@@ -157,39 +158,71 @@ std::string AttributeType(const Source& s) {
   }
 }
 
-}  // namespace
+// One segment's frames, checked against the file.
+struct Prepared {
+  std::string grid_name;
+  std::vector<double> times;
+  std::vector<std::int64_t> steps;
+  std::size_t frames = 0;
+  std::size_t n = 0;  // particles
+  Source geometry;
+  std::vector<Source> attributes;
+};
 
-void WriteXdmf(const std::string& xdmf_path, const H5File& h5, const XdmfParticles& spec) {
+Prepared Prepare(const H5File& h5, const XdmfParticles& spec) {
   if (!h5.IsGroup(spec.position)) {
     Fail(h5.FileName(), ": ", spec.position, ": position element not found");
   }
+  Prepared p;
+  p.grid_name = spec.grid_name;
   const Group position = h5.OpenGroup(spec.position);
-  const auto times = position.ReadVector<double>("time");
-  const auto steps = position.ReadVector<std::int64_t>("step");
+  p.times = position.ReadVector<double>("time");
+  p.steps = position.ReadVector<std::int64_t>("step");
   if (!position.IsDataset("value")) {
     Fail(h5.FileName(), ": ", position.Path(), ": not a time-dependent element (no value)");
   }
   const auto value_shape = position.OpenDataset("value").Shape();
-  const std::size_t frames =
-      std::min({times.size(), steps.size(), value_shape.empty() ? 0 : value_shape[0]});
-  const std::vector<std::int64_t> frame_steps(steps.begin(),
-                                              steps.begin() + static_cast<std::ptrdiff_t>(frames));
-  const Source geometry = Describe(h5, "position", spec.position, frames, frame_steps);
-  if (geometry.item_shape.size() != 2 || geometry.item_shape[1] != 3) {
-    Fail(h5.FileName(), ": ", geometry.path, ": positions must be frames x N x 3, found ",
-         Dims(geometry.full_shape));
+  p.frames = std::min({p.times.size(), p.steps.size(), value_shape.empty() ? 0 : value_shape[0]});
+  p.times.resize(p.frames);
+  p.steps.resize(p.frames);
+  p.geometry = Describe(h5, "position", spec.position, p.frames, p.steps);
+  if (p.geometry.item_shape.size() != 2 || p.geometry.item_shape[1] != 3) {
+    Fail(h5.FileName(), ": ", p.geometry.path, ": positions must be frames x N x 3, found ",
+         Dims(p.geometry.full_shape));
   }
-  const std::size_t n = geometry.item_shape[0];
-  std::vector<Source> attributes;
+  p.n = p.geometry.item_shape[0];
   for (const auto& a : spec.attributes) {
     if (a.name.empty()) Fail(h5.FileName(), ": ", a.h5_path, ": XDMF attribute without a name");
-    Source s = Describe(h5, a.name, a.h5_path, frames, frame_steps);
-    if (s.item_shape.empty() || s.item_shape[0] != n) {
+    Source s = Describe(h5, a.name, a.h5_path, p.frames, p.steps);
+    if (s.item_shape.empty() || s.item_shape[0] != p.n) {
       Fail(h5.FileName(), ": ", s.path, ": attribute '", a.name, "' has shape ", Dims(s.item_shape),
-           ", expected ", n, " particles");
+           ", expected ", p.n, " particles");
     }
     AttributeType(s);
-    attributes.push_back(std::move(s));
+    p.attributes.push_back(std::move(s));
+  }
+  return p;
+}
+
+}  // namespace
+
+void WriteXdmf(const std::string& xdmf_path, const H5File& h5, const XdmfParticles& spec) {
+  WriteXdmf(xdmf_path, h5, std::span<const XdmfParticles>(&spec, 1));
+}
+
+void WriteXdmf(const std::string& xdmf_path, const H5File& h5,
+               std::span<const XdmfParticles> segments) {
+  if (segments.empty()) Fail(xdmf_path, ": no particle segments to describe");
+  std::vector<Prepared> parts;
+  for (const auto& spec : segments) {
+    Prepared p = Prepare(h5, spec);
+    if (!parts.empty() && p.frames > 0 && parts.back().frames > 0 &&
+        !(p.times.front() > parts.back().times.back())) {
+      Fail(h5.FileName(), ": ", spec.position, ": its first frame (t = ", p.times.front(),
+           " s) does not follow the previous segment's last (t = ", parts.back().times.back(),
+           " s)");
+    }
+    if (p.frames > 0 || parts.empty()) parts.push_back(std::move(p));
   }
 
   const fs::path xdmf_dir = fs::absolute(xdmf_path).parent_path();
@@ -201,23 +234,25 @@ void WriteXdmf(const std::string& xdmf_path, const H5File& h5, const XdmfParticl
       << "<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n"
       << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
       << "  <Domain>\n"
-      << "    <Grid Name=\"" << Escape(spec.grid_name)
+      << "    <Grid Name=\"" << Escape(segments.front().grid_name)
       << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
-  for (std::size_t f = 0; f < frames; ++f) {
-    const std::string in = "          ";
-    xml << "      <Grid Name=\"" << Escape(spec.grid_name) << "_" << steps[f]
-        << "\" GridType=\"Uniform\">\n"
-        << "        <Time Value=\"" << FormatTime(times[f]) << "\"/>\n"
-        << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
-        << "\" NodesPerElement=\"1\"/>\n"
-        << "        <Geometry GeometryType=\"XYZ\">\n"
-        << DataItem(geometry, f, h5_ref, in) << "        </Geometry>\n";
-    for (const auto& a : attributes) {
-      xml << "        <Attribute Name=\"" << Escape(a.name) << "\" AttributeType=\""
-          << AttributeType(a) << "\" Center=\"Node\">\n"
-          << DataItem(a, f, h5_ref, in) << "        </Attribute>\n";
+  for (const Prepared& p : parts) {
+    for (std::size_t f = 0; f < p.frames; ++f) {
+      const std::string in = "          ";
+      xml << "      <Grid Name=\"" << Escape(p.grid_name) << "_" << p.steps[f]
+          << "\" GridType=\"Uniform\">\n"
+          << "        <Time Value=\"" << FormatTime(p.times[f]) << "\"/>\n"
+          << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << p.n
+          << "\" NodesPerElement=\"1\"/>\n"
+          << "        <Geometry GeometryType=\"XYZ\">\n"
+          << DataItem(p.geometry, f, h5_ref, in) << "        </Geometry>\n";
+      for (const auto& a : p.attributes) {
+        xml << "        <Attribute Name=\"" << Escape(a.name) << "\" AttributeType=\""
+            << AttributeType(a) << "\" Center=\"Node\">\n"
+            << DataItem(a, f, h5_ref, in) << "        </Attribute>\n";
+      }
+      xml << "      </Grid>\n";
     }
-    xml << "      </Grid>\n";
   }
   xml << "    </Grid>\n  </Domain>\n</Xdmf>\n";
 

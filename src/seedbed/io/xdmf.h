@@ -3,10 +3,13 @@
 // of the .xdmf selects frame i of the frames x N x 3 position `value` dataset by an HDF5
 // hyperslab, and attaches per-particle attributes.
 //
-// Open the .xdmf in ParaView with the "XDMF Reader" (or "Xdmf3ReaderS"); show the points with the
-// Point Gaussian representation scaled by the `radius` array to see spheres.
+// Open the .xdmf in ParaView with the "XDMF Reader" (the Xdmf2-based one; ParaView asks which
+// reader to use); show the points with the Point Gaussian representation scaled by the `radius`
+// array to see spheres. ParaView 5.11's "Xdmf3ReaderS/T" do not read the hyperslab DataItems and
+// show no points.
 #pragma once
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -34,5 +37,13 @@ struct XdmfParticles {
 // scalar (N or N x 1), Vector (N x 3), Tensor6 (N x 6), Tensor (N x 9), otherwise Matrix.
 // Error naming the offending dataset if shapes, particle counts or steps disagree.
 void WriteXdmf(const std::string& xdmf_path, const H5File& h5, const XdmfParticles& spec);
+
+// The same for a run whose particle count changes: one temporal collection (named after the
+// first segment's grid) holding the frames of every segment in order, each frame with its own
+// particle count, so that ParaView plays the whole run from one file. Segments without frames
+// are left out; a segment whose first frame is not later than the previous one's last is an
+// error.
+void WriteXdmf(const std::string& xdmf_path, const H5File& h5,
+               std::span<const XdmfParticles> segments);
 
 }  // namespace seedbed::io

@@ -196,6 +196,92 @@ TEST(Xdmf, RefersToTheHdf5FileRelativeToTheSidecar) {
   CheckItem(grid.Child("Geometry").Child("DataItem"), h5, 0, "../snap.h5");
 }
 
+// A second segment, as a run writes when clumps are added: `n` particles in `group`, frames at
+// the given times.
+void AppendSegment(const std::string& path, const std::string& group, std::size_t n,
+                   const std::vector<double>& times) {
+  H5File f = H5File::OpenReadWrite(path);
+  Group g = f.CreateGroup(group);
+  auto position = TimeElement<double>::Create(g, "position", {n, 3}, {.unit = "m"});
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    position.Append(static_cast<std::int64_t>(10000 + 1000 * i), times[i],
+                    std::vector<double>(3 * n, 0.5));
+  }
+  std::vector<double> radius(n, 0.004);
+  g.WriteVector("radius", radius);
+}
+
+TEST(Xdmf, SegmentsOfDifferentCountsPlayAsOneTemporalCollection) {
+  TempDir dir;
+  const std::string h5_path = dir.File("run.h5");
+  WriteSnapshots(h5_path);  // 3 frames of 4 particles, t = 1/3 .. 1/3 + 0.1
+  AppendSegment(h5_path, "particles/clumps_1", 7, {0.5, 0.55});
+  AppendSegment(h5_path, "particles/clumps_2", 9, {});  // dropped again on a resume
+  AppendSegment(h5_path, "particles/clumps_3", 2, {0.6});
+  const H5File h5 = H5File::OpenRead(h5_path);
+  const std::vector<XdmfParticles> segments{
+      {.grid_name = "clumps",
+       .position = "/particles/clumps/position",
+       .attributes = {{"radius", "/particles/clumps/radius"}}},
+      {.grid_name = "clumps_1",
+       .position = "/particles/clumps_1/position",
+       .attributes = {{"radius", "/particles/clumps_1/radius"}}},
+      {.grid_name = "clumps_2", .position = "/particles/clumps_2/position"},
+      {.grid_name = "clumps_3",
+       .position = "/particles/clumps_3/position",
+       .attributes = {{"radius", "/particles/clumps_3/radius"}}}};
+  const std::string xdmf_path = dir.File("run.xdmf");
+  WriteXdmf(xdmf_path, h5, segments);
+
+  const auto root = XmlReader::Parse(ReadText(xdmf_path));
+  const XmlElement& collection = root->Child("Domain").Child("Grid");
+  EXPECT_EQ(collection.Attr("Name"), "clumps");
+  EXPECT_EQ(collection.Attr("CollectionType"), "Temporal");
+  const auto grids = collection.Children("Grid");
+  ASSERT_EQ(grids.size(), 6u);
+  const std::vector<std::size_t> counts{kN, kN, kN, 7, 7, 2};
+  const std::vector<std::string> groups{"clumps",   "clumps",   "clumps",
+                                        "clumps_1", "clumps_1", "clumps_3"};
+  const std::vector<std::size_t> frame_in_group{0, 1, 2, 0, 1, 0};
+  double previous = -1;
+  for (std::size_t f = 0; f < grids.size(); ++f) {
+    const XmlElement& g = *grids[f];
+    const double t = std::strtod(g.Child("Time").Attr("Value").c_str(), nullptr);
+    EXPECT_GT(t, previous) << "frame " << f;
+    previous = t;
+    EXPECT_EQ(g.Child("Topology").Attr("NumberOfElements"), std::to_string(counts[f]));
+    EXPECT_EQ(CheckItem(g.Child("Geometry").Child("DataItem"), h5, frame_in_group[f], "run.h5"),
+              (std::vector<std::size_t>{counts[f], 3}));
+    const XmlElement& source = *g.Child("Geometry").Child("DataItem").children.at(1);
+    EXPECT_NE(source.text.find("/particles/" + groups[f] + "/position/value"), std::string::npos)
+        << source.text;
+    const auto attrs = g.Children("Attribute");
+    ASSERT_EQ(attrs.size(), 1u);
+    EXPECT_EQ(CheckItem(attrs[0]->Child("DataItem"), h5, frame_in_group[f], "run.h5"),
+              (std::vector<std::size_t>{counts[f]}));
+  }
+}
+
+TEST(Xdmf, SegmentsOutOfTimeOrderAreAnError) {
+  TempDir dir;
+  const std::string h5_path = dir.File("run.h5");
+  WriteSnapshots(h5_path);  // last frame at t = 1/3 + 0.1
+  AppendSegment(h5_path, "particles/clumps_1", 5, {0.4, 0.5});
+  const H5File h5 = H5File::OpenRead(h5_path);
+  const std::vector<XdmfParticles> segments{{.position = "/particles/clumps/position"},
+                                            {.position = "/particles/clumps_1/position"}};
+  try {
+    WriteXdmf(dir.File("run.xdmf"), h5, segments);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(
+                  "/particles/clumps_1/position: its first frame (t = 0.4 s) does not follow"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.File("run.xdmf")));
+}
+
 TEST(Xdmf, InconsistentShapesAreErrorsNamingTheDataset) {
   TempDir dir;
   const std::string h5_path = dir.File("bad.h5");
