@@ -98,9 +98,9 @@ void SnapshotWriter::StartSegment(const dynamics::World& world) {
                   std::move(co), std::move(cv), std::move(cw)}));
 }
 
-void SnapshotWriter::Write(const dynamics::World& world) {
+bool SnapshotWriter::Write(const dynamics::World& world) {
   const auto& s = world.store();
-  if (s.NumSpheres() == 0) return;
+  if (s.NumSpheres() == 0) return false;
   if (segments_.empty() || segments_.back()->num_spheres != s.NumSpheres() ||
       segments_.back()->num_clumps != s.NumClumps()) {
     StartSegment(world);
@@ -156,6 +156,7 @@ void SnapshotWriter::Write(const dynamics::World& world) {
   clump_vectors(s.velocity, seg.clump_velocity);
   clump_vectors(s.angular_velocity, seg.clump_omega);
   ++frames_;
+  return true;
 }
 
 void SnapshotWriter::WriteSidecars() {

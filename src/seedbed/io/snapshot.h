@@ -36,7 +36,8 @@ class SnapshotWriter {
                  std::int64_t resume_step = 0);
   ~SnapshotWriter();
 
-  void Write(const dynamics::World& world);
+  // Appends a frame; false (and nothing written) while the world has no spheres.
+  bool Write(const dynamics::World& world);
   std::size_t frames() const { return frames_; }
   // Writes the sidecar for everything written so far.
   void WriteSidecars();

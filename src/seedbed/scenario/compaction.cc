@@ -187,8 +187,6 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
   const CompactionOptions opt = CompactionOptions::FromConfig(root);
   OutputOptions output = OutputOptions::FromConfig(root.ChildOrEmpty("output"));
   output.file = out;
-  Config output_node = root.ChildOrEmpty("output");
-  if (!output_node.Has("snapshot_interval_s")) output.snapshot_interval_s = 0.05;
   const sensors::RecorderOptions sensors =
       sensors::RecorderOptions::FromConfig(root.ChildOrEmpty("sensors"));
   auto scene = Scene::FromConfig(root, Scene::Particles::kNone);
@@ -285,6 +283,7 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
     io::ReadCheckpoint(bed_path, world, {}, {.restore_clock = false, .same_geometry = false});
     scene->FinishSetup();
     context.RecordTimeStep();
+    context.Snapshot();  // the bed as the pass starts from it
   }
   log::Info("compact: ", result.speed_mps, " m/s at ", depth_mm, " mm over a bed of ",
             world.store().NumClumps(), " clumps; surface at ", surface * 1e3, " mm");

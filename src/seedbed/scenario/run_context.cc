@@ -182,7 +182,7 @@ void RunContext::MaybeSnapshot(bool force) {
   if (world.step() == last_snapshot_step_) return;  // the final one may fall on an interval
   if (force ||
       (output_.snapshot_interval_s > 0 && world.time() + 0.5 * world.dt() >= next_snapshot_)) {
-    snapshots_->Write(world);
+    if (!snapshots_->Write(world)) return;  // no particles yet: the first frame is still due
     last_snapshot_step_ = world.step();
     if (output_.snapshot_interval_s > 0) {
       while (next_snapshot_ <= world.time() + 0.5 * world.dt()) {

@@ -72,6 +72,10 @@ class RunContext {
   // Writes the time step into /input (dt_s and its report). The constructor does; a scenario
   // that sets up its particles after it (compact reads its bed then) calls it again.
   void RecordTimeStep();
+  // Writes a snapshot frame now. The constructor writes the first one; a scenario that sets up
+  // its particles after it (compact) calls this once they are there, so that the file starts
+  // with the state the run starts from.
+  void Snapshot() { MaybeSnapshot(true); }
 
   io::H5File& file() { return *file_; }
   sensors::Recorder& recorder() { return *recorder_; }

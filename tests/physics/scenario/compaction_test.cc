@@ -190,6 +190,39 @@ TEST(CompactionScenario, PassFileHoldsExactlyTheDocumentedDatasets) {
   }
 }
 
+// The snapshots of a pass start from the bed as the pass starts from it (step 0, every clump of
+// the bed), follow output.snapshot_interval_s (0.1 s in the tiny config) and end with the final
+// state; the sidecar lists every frame.
+TEST(CompactionScenario, SnapshotsStartFromTheBedAndFollowTheInterval) {
+  const SweepResult r = TinySweep();
+  const std::string pass = r.paths.PassFile(r.points.front().name);
+  io::H5File f = io::H5File::OpenRead(pass);
+  const auto steps = f.ReadVector<std::int64_t>("particles/spheres/position/step");
+  const auto times = f.ReadVector<double>("particles/spheres/position/time");
+  ASSERT_GE(times.size(), 3u);
+  EXPECT_EQ(steps.front(), 0);
+  EXPECT_EQ(times.front(), 0.0);
+  const double dt = f.OpenGroup("input").Attribute<double>("dt_s");
+  for (std::size_t k = 1; k + 1 < times.size(); ++k) {
+    EXPECT_NEAR(times[k] - times[k - 1], 0.1, 1.01 * dt) << "frame " << k;
+  }
+  EXPECT_GT(times.back(), times[times.size() - 2]);
+  EXPECT_LE(times.back() - times[times.size() - 2], 0.1 + 1.01 * dt);
+  // The first frame is the bed: every clump where the bed left it.
+  const io::H5File bed = io::H5File::OpenRead(TinyBed());
+  const auto bed_position = bed.ReadArray<double>("clumps/position").data;
+  const auto frames = f.ReadArray<double>("particles/clumps/position/value");
+  ASSERT_EQ(frames.shape.size(), 3u);
+  ASSERT_EQ(frames.shape[1] * 3, bed_position.size());
+  EXPECT_TRUE(std::equal(bed_position.begin(), bed_position.end(), frames.data.begin()));
+  const std::string xdmf = ReadFile(pass.substr(0, pass.size() - 3) + ".xdmf");
+  std::size_t listed = 0;
+  for (auto at = xdmf.find("<Time "); at != std::string::npos; at = xdmf.find("<Time ", at + 1)) {
+    ++listed;
+  }
+  EXPECT_EQ(listed, times.size());
+}
+
 // /input records the time step the pass ran with (the bed is read after the file is opened, so
 // the time step is written again once it is known), not the placeholder of a scene without
 // particles.
