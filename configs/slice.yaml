@@ -2,7 +2,7 @@
 # 0.07 m across the roller axis (periodic: forces are scaled to the 1100 mm roller) and the
 # paper's 0.4 m of soil; the five fragment-soil clods at scale 0.6-1.5; EEPA with the paper's
 # parameters; seven probes. docs/convergence.md is the study behind these sizes: at h = 120 mm a
-# floor 0.3 m down raised Fn0 by a fifth (seven beds of each depth), while at h = 40 mm the two
+# floor 0.3 m down raised Fn0 by a fifth and SC by about a seventh (15 and 14 beds), while at h = 40 mm the two
 # depths gave the same Fn0; the width and the length are not yet decided on enough beds. The
 # paper's full bin is configs/full_bin.yaml.
 #   seedbed bed configs/slice.yaml --out out/slice/bed.h5
