@@ -215,14 +215,14 @@ void WriteXdmf(const std::string& xdmf_path, const H5File& h5,
   if (segments.empty()) Fail(xdmf_path, ": no particle segments to describe");
   std::vector<Prepared> parts;
   for (const auto& spec : segments) {
-    Prepared p = Prepare(h5, spec);
-    if (!parts.empty() && p.frames > 0 && parts.back().frames > 0 &&
-        !(p.times.front() > parts.back().times.back())) {
+    Prepared p = Prepare(h5, spec);  // checked even when it has no frames
+    if (p.frames == 0) continue;
+    if (!parts.empty() && !(p.times.front() > parts.back().times.back())) {
       Fail(h5.FileName(), ": ", spec.position, ": its first frame (t = ", p.times.front(),
            " s) does not follow the previous segment's last (t = ", parts.back().times.back(),
            " s)");
     }
-    if (p.frames > 0 || parts.empty()) parts.push_back(std::move(p));
+    parts.push_back(std::move(p));
   }
 
   const fs::path xdmf_dir = fs::absolute(xdmf_path).parent_path();

@@ -8,11 +8,10 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "tests/fixtures/run_seedbed.h"
 #include "tests/fixtures/world_fixtures.h"
 #include "tests/unit/io/temp_dir.h"
 #include "tests/unit/io/xml_lite.h"
@@ -21,19 +20,13 @@ namespace seedbed::io {
 namespace {
 
 using seedbed::testing::BoxOptions;
+using seedbed::testing::ReadText;
 using seedbed::testing::SingleMaterialSetup;
 using seedbed::testing::SphereSpec;
 using seedbed::testing::SpringDashpot;
 using testing::TempDir;
 using testing::XmlElement;
 using testing::XmlReader;
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(Snapshot, ClumpsAddedMidRunGoToNewGroupsAndTheOneSidecar) {
   TempDir dir;
