@@ -41,6 +41,9 @@ declare -A variants=(
   [base_approach1um]="$d03 --set roller.approach_m=0.020001"
   # The paper's bin depth: the default slice since the depth result (docs/convergence.md).
   [deep]="--set bed.depth_m=0.4"
+  # The width and the length on the 0.4 m slice, compared on many beds (seeds) with `deep`.
+  [deep_wide2]="--set bed.depth_m=0.4 --set bed.width_m=0.14"
+  [deep_long]="--set bed.depth_m=0.4 --set bed.length_m=1.2"
   [base_p19]="$d03 $p19"
   [shallow_p19]="$shallow $p19"
   [shallow_dt2_p19]="$shallow $p19 --set time_step.steps_per_contact=40"

@@ -130,7 +130,10 @@ if seeded:
     for (name, depth), rows in sorted(seeded.items()):
         rows.sort(key=lambda r: r["seed"])
         (fm, fsd, fse), (sm, ssd, sse) = means[(name, depth)]
-        ref = "shallow" if name.startswith("shallow") else "base"
+        # The 0.2 m variants against the 0.2 m slice, the 0.4 m ones (width, length) against
+        # the 0.4 m slice, the rest (the 0.4 m slice itself too) against the 0.3 m one.
+        ref = ("shallow" if name.startswith("shallow") else
+               "deep" if name.startswith("deep_") else "base")
         b = means.get((ref, depth))
         dF = dS = ""
         if b and name != ref:
