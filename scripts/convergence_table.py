@@ -98,10 +98,14 @@ for path in sorted(glob.glob(f"{out}/*_s[0-9]*.h*.h5")):
             a = f["compaction"].attrs
             row = dict(seed=seed, Fn0=float(a["Fn0_N"]), SC=float(a["SC_kPa"]),
                        spheres=int(a["spheres"]))
+    except (OSError, KeyError):
+        continue
+    row["density"] = None  # a variant of the pass alone (deep_p4) runs on another's bed
+    try:
         with h5py.File(f"{out}/{name}_s{seed}.bed.h5", "r") as b:
             row["density"] = float(b["extra/scenario/bed"].attrs["bulk_density_kg_m3"])
     except (OSError, KeyError):
-        continue
+        pass
     seeded.setdefault((name, depth), []).append(row)
 if args.earlier:
     with open(args.earlier) as f:
@@ -151,3 +155,25 @@ if seeded:
               f"{', '.join('%.0f' % r['Fn0'] for r in rows)} | {fm:.0f} | {num(fsd)} | {num(fse)} | "
               f"{dF} | {', '.join('%.0f' % r['SC'] for r in rows)} | {sm:.0f} | {num(ssd)} | "
               f"{num(sse)} | {dS} |")
+
+# Seeded settings that share their roller phase bed for bed (the same Fn0 to the bit: the same
+# beds, only the probes differ) are compared bed for bed: the mean and standard error of the
+# per-bed change of SC, which leaves the scatter between beds out.
+if seeded:
+    # (Rows of --earlier carry Fn0 as recorded, to 0.1 N, so theirs pair as well.)
+    exact = {key: {r["seed"]: r for r in rows} for key, rows in seeded.items()}
+    for (name, depth), by_seed in sorted(exact.items()):
+        for (other, d2), ref_by_seed in sorted(exact.items()):
+            # Each pair once: the derived variant (deep_p4) on the one it derives from (deep).
+            if not name.startswith(other + "_") or d2 != depth:
+                continue
+            seeds = sorted(s for s in by_seed if s in ref_by_seed)
+            if not seeds or any(by_seed[s]["Fn0"] != ref_by_seed[s]["Fn0"] for s in seeds):
+                continue
+            change = [by_seed[s]["SC"] / ref_by_seed[s]["SC"] - 1 for s in seeds]
+            mean, sd, se = summary(change)
+            se_text = "" if math.isnan(se) else f" ± {100 * se:.1f} %"
+            print(f"paired {name} on {other} at h = {depth} mm, {len(seeds)} beds (seeds "
+                  f"{', '.join(map(str, seeds))}): Fn0 the same; SC per bed "
+                  f"{', '.join('%+.1f %%' % (100 * c) for c in change)}; mean {100 * mean:+.1f} %"
+                  f"{se_text}")
