@@ -45,7 +45,7 @@ declare -A variants=(
   [deep_wide2]="--set bed.depth_m=0.4 --set bed.width_m=0.14"
   [deep_long]="--set bed.depth_m=0.4 --set bed.length_m=1.2"
   # Four probes instead of seven on the 0.4 m beds: the probes stand at least 70 mm (their own
-  # periodic images) apart instead of 57 mm, about as far as seven in the twice-as-wide slice.
+  # periodic images) apart instead of 57 mm; seven on the twice-as-wide slice stand 83 mm apart.
   [deep_p4]="--set bed.depth_m=0.4 --set probes.count=4"
   [deep_wide2_p4]="--set bed.depth_m=0.4 --set bed.width_m=0.14 --set probes.count=4"
   [base_p19]="$d03 $p19"

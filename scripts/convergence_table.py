@@ -161,19 +161,20 @@ if seeded:
 # per-bed change of SC, which leaves the scatter between beds out.
 if seeded:
     # (Rows of --earlier carry Fn0 as recorded, to 0.1 N, so theirs pair as well.)
-    exact = {key: {r["seed"]: r for r in rows} for key, rows in seeded.items()}
-    for (name, depth), by_seed in sorted(exact.items()):
-        for (other, d2), ref_by_seed in sorted(exact.items()):
-            # Each pair once: the derived variant (deep_p4) on the one it derives from (deep).
-            if not name.startswith(other + "_") or d2 != depth:
-                continue
-            seeds = sorted(s for s in by_seed if s in ref_by_seed)
-            if not seeds or any(by_seed[s]["Fn0"] != ref_by_seed[s]["Fn0"] for s in seeds):
-                continue
-            change = [by_seed[s]["SC"] / ref_by_seed[s]["SC"] - 1 for s in seeds]
-            mean, sd, se = summary(change)
-            se_text = "" if math.isnan(se) else f" ± {100 * se:.1f} %"
-            print(f"paired {name} on {other} at h = {depth} mm, {len(seeds)} beds (seeds "
-                  f"{', '.join(map(str, seeds))}): Fn0 the same; SC per bed "
-                  f"{', '.join('%+.1f %%' % (100 * c) for c in change)}; mean {100 * mean:+.1f} %"
-                  f"{se_text}")
+    by_seed = {key: {r["seed"]: r for r in rows} for key, rows in seeded.items()}
+    for (name, depth), mine in sorted(by_seed.items()):
+        if "_" not in name:
+            continue
+        # The variant it derives from: deep_p4 on deep, deep_wide2_p4 on deep_wide2.
+        other = name[:name.rindex("_")]
+        theirs = by_seed.get((other, depth), {})
+        seeds = sorted(s for s in mine if s in theirs)
+        if not seeds or any(mine[s]["Fn0"] != theirs[s]["Fn0"] for s in seeds):
+            continue
+        change = [mine[s]["SC"] / theirs[s]["SC"] - 1 for s in seeds]
+        mean, sd, se = summary(change)
+        se_text = "" if math.isnan(se) else f" ± {100 * se:.1f} %"
+        print(f"paired {name} on {other} at h = {depth} mm, {len(seeds)} beds (seeds "
+              f"{', '.join(map(str, seeds))}): Fn0 the same; SC per bed "
+              f"{', '.join('%+.1f %%' % (100 * c) for c in change)}; mean {100 * mean:+.1f} %"
+              f"{se_text}")
