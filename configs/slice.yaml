@@ -1,10 +1,10 @@
 # The default representative slice of the paper's soil bin (SPEC section 4): 0.8 m of travel,
 # 0.07 m across the roller axis (periodic: forces are scaled to the 1100 mm roller) and the
 # paper's 0.4 m of soil; the five fragment-soil clods at scale 0.6-1.5; EEPA with the paper's
-# parameters; seven probes. docs/convergence.md is the study behind these sizes: at h = 120 mm a
+# parameters; four probes. docs/convergence.md is the study behind these sizes: at h = 120 mm a
 # floor 0.3 m down raised Fn0 by a fifth and SC by about a seventh (15 and 14 beds), while at h = 40 mm the two
-# depths gave the same Fn0; the width, the length and the probe count are not yet decided. The
-# paper's full bin is configs/full_bin.yaml.
+# depths gave the same Fn0; the width and the length are not yet decided. The paper's full bin
+# is configs/full_bin.yaml.
 #   seedbed bed configs/slice.yaml --out out/slice/bed.h5
 #   seedbed compact configs/slice.yaml --bed out/slice/bed.h5 --speed 1.0 --depth 40 --out out/slice/pass.h5
 seed: 1
@@ -30,10 +30,11 @@ contact:
       friction: 0.33
       rolling_friction: 0.15
 roller: {diameter_m: 0.23, length_m: 1.1, rpm: 175, sense: rolling, material: steel}
-# Seven probes, not the paper's 19: the paper spread its 19 over a 3 m x 1.1 m track, but 19
-# synchronous probes in this slice stand 33 mm (2.75 diameters) apart and press on the same
-# soil, which doubles SC. Seven stand at least 57 mm (4.8 diameters) apart, periodic images
-# included; on eight beds they still measured about 8 % more SC than four probes (70 mm apart)
-# on the same passes, and a slice twice as wide gave 12 % less (docs/convergence.md, "Width and
-# probe spacing"): the probe count of this slice is not settled yet.
-probes: {count: 7, diameter_m: 0.012, tip_angle_deg: 30, speed_mps: 0.05, depth_m: 0.1}
+# Four probes, not the paper's 19: the paper spread its 19 over a 3 m x 1.1 m track, but
+# synchronous probes that stand close press on the same soil and raise SC. In this slice 19
+# stand 33 mm (2.75 diameters) apart and doubled SC; seven stand 57 mm (4.8 diameters) apart,
+# periodic images included, and on the same passes of eight beds measured 8 % more SC than four.
+# Four stand 70 mm (5.8 diameters) from their own images across the slice and agreed with four
+# on a slice twice as wide within its standard error (docs/convergence.md, "Width and probe
+# spacing").
+probes: {count: 4, diameter_m: 0.012, tip_angle_deg: 30, speed_mps: 0.05, depth_m: 0.1}

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The convergence study of docs/convergence.md, at v = 1.0 m/s and h = 40 (and 100) mm: the
 # 0.3 m slice (`base`: configs/slice.yaml, 0.8 x 0.07 m and 7 probes, with 0.3 m of soil, the
-# default until the study moved it to the paper's 0.4 m) against a deeper and a shallower one and,
-# at that shallower depth (0.2 m), a wider, a longer slice, a smaller time step and another
+# default until the study moved it to the paper's 0.4 m and its probes to four) against a
+# deeper and a shallower one and, at that shallower depth (0.2 m), a wider, a longer slice, a smaller time step and another
 # random bed; and the same slices with the paper's 19 probes, which stand too close together in
 # a slice. Writes out/convergence/ and prints the table.
 #   scripts/convergence_study.sh [--threads N]
@@ -17,10 +17,12 @@ seedbed=${SEEDBED:-build/bin/seedbed}
 depths=${DEPTHS:-40 100}
 out=${OUT:-out/convergence}
 mkdir -p "$out"
+# Every variant names its depth and its probe count, so that a variant stays the same slice
+# whatever the default (a later --set of the same key wins).
+p7="--set probes.count=7"
 p19="--set probes.count=19"
-shallow="--set bed.depth_m=0.2"
-# Every variant names its depth, so that a variant stays the same slice whatever the default.
-d03="--set bed.depth_m=0.3"
+shallow="--set bed.depth_m=0.2 $p7"
+d03="--set bed.depth_m=0.3 $p7"
 declare -A variants=(
   [base]="$d03"
   [shallow]="$shallow"
@@ -40,10 +42,10 @@ declare -A variants=(
   # chaotic pass, which measures the scatter of Fn0 and SC at fixed settings.
   [base_approach1um]="$d03 --set roller.approach_m=0.020001"
   # The paper's bin depth: the default slice since the depth result (docs/convergence.md).
-  [deep]="--set bed.depth_m=0.4"
+  [deep]="--set bed.depth_m=0.4 $p7"
   # The width and the length on the 0.4 m slice, compared on many beds (seeds) with `deep`.
-  [deep_wide2]="--set bed.depth_m=0.4 --set bed.width_m=0.14"
-  [deep_long]="--set bed.depth_m=0.4 --set bed.length_m=1.2"
+  [deep_wide2]="--set bed.depth_m=0.4 --set bed.width_m=0.14 $p7"
+  [deep_long]="--set bed.depth_m=0.4 --set bed.length_m=1.2 $p7"
   # Four probes instead of seven on the 0.4 m beds: the probes stand at least 70 mm (their own
   # periodic images) apart instead of 57 mm; seven on the twice-as-wide slice stand 83 mm apart.
   [deep_p4]="--set bed.depth_m=0.4 --set probes.count=4"

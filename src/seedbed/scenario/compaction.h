@@ -132,9 +132,10 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
 // probe and a periodic image of any probe when period > 0 (the slice width). `compact` warns
 // when it is below kMinProbeSpacingDiameters probe diameters: synchronous probes closer than
 // that compress the same soil and measure a higher SC. On the default slice at h = 40 mm,
-// probes 2.75 diameters apart measured twice the SC of probes 4.8 diameters apart, and 4.8 and
-// 6.9 diameters gave the same SC within 2 % (docs/convergence.md).
-inline constexpr double kMinProbeSpacingDiameters = 4.5;
+// probes 2.75 diameters apart measured twice the SC of probes 4.8 diameters apart; at h = 120 mm
+// probes 4.8 diameters apart measured 8 % more SC than probes 5.8 diameters apart on the same
+// passes, and 5.8 diameters agreed with a slice twice as wide (docs/convergence.md).
+inline constexpr double kMinProbeSpacingDiameters = 5.0;
 double NearestProbeSpacing(const std::vector<double>& x, const std::vector<double>& y,
                            double period);
 
