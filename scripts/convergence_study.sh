@@ -2,9 +2,9 @@
 # The convergence study of docs/convergence.md, at v = 1.0 m/s and h = 40 (and 100) mm: the
 # 0.3 m slice (`base`: configs/slice.yaml, 0.8 x 0.07 m and 7 probes, with 0.3 m of soil, the
 # default until the study moved it to the paper's 0.4 m and its probes to four) against a
-# deeper and a shallower one and, at that shallower depth (0.2 m), a wider, a longer slice, a smaller time step and another
-# random bed; and the same slices with the paper's 19 probes, which stand too close together in
-# a slice. Writes out/convergence/ and prints the table.
+# deeper and a shallower one and, at that shallower depth (0.2 m), a wider, a longer slice, a
+# smaller time step and another random bed; and the same slices with the paper's 19 probes,
+# which stand too close together in a slice. Writes out/convergence/ and prints the table.
 #   scripts/convergence_study.sh [--threads N]
 # Environment: DEPTHS (default "40 100"), VARIANTS (default: all, cheapest first), SEEDBED (the
 # binary, default build/bin/seedbed), OUT (default out/convergence), SEEDS (default none: one bed

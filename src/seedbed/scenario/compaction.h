@@ -131,7 +131,7 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
 // The smallest distance in the horizontal plane between two probes at (x, y), or between a
 // probe and a periodic image of any probe when period > 0 (the slice width). `compact` warns
 // when it is below kMinProbeSpacingDiameters probe diameters: synchronous probes closer than
-// that compress the same soil and measure a higher SC. On the default slice at h = 40 mm,
+// that compress the same soil and measure a higher SC. On the 0.2 m slice at h = 40 mm,
 // probes 2.75 diameters apart measured twice the SC of probes 4.8 diameters apart; at h = 120 mm
 // probes 4.8 diameters apart measured 8 % more SC than probes 5.8 diameters apart on the same
 // passes, and 5.8 diameters agreed with a slice twice as wide (docs/convergence.md).
