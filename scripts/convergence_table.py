@@ -100,12 +100,17 @@ for path in sorted(glob.glob(f"{out}/*_s[0-9]*.h*.h5")):
                        spheres=int(a["spheres"]))
     except (OSError, KeyError):
         continue
-    row["density"] = None  # a variant of the pass alone (deep_p4) runs on another's bed
-    try:
-        with h5py.File(f"{out}/{name}_s{seed}.bed.h5", "r") as b:
-            row["density"] = float(b["extra/scenario/bed"].attrs["bulk_density_kg_m3"])
-    except (OSError, KeyError):
-        pass
+    row["density"] = row["phi"] = None
+    # The bed of the variant, or of the variant it derives from (deep_p4 runs on deep's beds).
+    for bed_name in (name, re.sub(r"_p\d+$", "", name)):
+        try:
+            with h5py.File(f"{out}/{bed_name}_s{seed}.bed.h5", "r") as b:
+                attrs = b["extra/scenario/bed"].attrs
+                row["density"] = float(attrs["bulk_density_kg_m3"])
+                row["phi"] = float(attrs["solid_fraction"])
+            break
+        except (OSError, KeyError):
+            pass
     seeded.setdefault((name, depth), []).append(row)
 if args.earlier:
     with open(args.earlier) as f:
@@ -116,7 +121,7 @@ if args.earlier:
                 continue  # the pass in OUT stands
             seeded.setdefault(key, []).append(dict(seed=seed, Fn0=float(r["Fn0_N"]),
                                                    SC=float(r["SC_kPa"]), spheres=None,
-                                                   density=None))
+                                                   density=None, phi=None))
 
 def summary(values):
     mean = statistics.fmean(values)
@@ -136,8 +141,14 @@ if seeded:
         (fm, fsd, fse), (sm, ssd, sse) = means[(name, depth)]
         # The 0.2 m variants against the 0.2 m slice, the 0.4 m ones (width, length) against
         # the 0.4 m slice, the rest (the 0.4 m slice itself too) against the 0.3 m one.
+        # A 0.4 m variant with its own probe count (deep_wide2_p4) against the 0.4 m slice with
+        # the same probes (deep_p4) when that ran.
         ref = ("shallow" if name.startswith("shallow") else
                "deep" if name.startswith("deep_") else "base")
+        probes = re.search(r"_p\d+$", name)
+        if ref == "deep" and probes and name != "deep" + probes.group(0) and \
+                ("deep" + probes.group(0), depth) in means:
+            ref = "deep" + probes.group(0)
         b = means.get((ref, depth))
         dF = dS = ""
         if b and name != ref:
@@ -178,3 +189,54 @@ if seeded:
               f"{', '.join(map(str, seeds))}): Fn0 the same; SC per bed "
               f"{', '.join('%+.1f %%' % (100 * c) for c in change)}; mean {100 * mean:+.1f} %"
               f"{se_text}")
+
+# Fn0 by roller phase: a variant that differs from another only in its probes (deep_p4 from
+# deep, deep_wide2_p4 from deep_wide2) has the same roller phase, so its beds' Fn0 pool with the
+# other's (a bed found in both counts once; its Fn0 must agree to the bit). Each 0.4 m slice's
+# pooled Fn0 against the 0.07 m one's, and the same change fitted with the beds' solid
+# fraction as a second regressor (Fn0 follows it), over the beds whose files are in OUT.
+if seeded:
+    import numpy as np
+
+    pooled = {}
+    for (name, depth), rows in seeded.items():
+        if not name.startswith("deep"):
+            continue
+        phase = re.sub(r"_p\d+$", "", name)
+        beds = pooled.setdefault((phase, depth), {})
+        for r in rows:
+            old = beds.get(r["seed"])
+            if old and old["Fn0"] != r["Fn0"]:
+                raise SystemExit(f"{name} seed {r['seed']}: Fn0 {r['Fn0']} differs from "
+                                 f"{old['Fn0']} of the same roller phase")
+            if not old or (old["phi"] is None and r["phi"] is not None):
+                beds[r["seed"]] = r
+    for (phase, depth), beds in sorted(pooled.items()):
+        ref = pooled.get(("deep", depth))
+        if phase == "deep" or not ref:
+            continue
+        mine, theirs = list(beds.values()), list(ref.values())
+        (fm, fsd, fse), (bm, bsd, bse) = (summary([r["Fn0"] for r in x]) for x in (mine, theirs))
+        se = "" if math.isnan(fse) else f" ± {100 * math.hypot(fse, bse) / bm:.1f} %"
+        print(f"Fn0 by roller phase, {phase} on deep at h = {depth} mm: {len(mine)} beds (seeds "
+              f"{', '.join(str(s) for s in sorted(beds))}) {fm:.0f} ± {fse:.0f} N against "
+              f"{len(theirs)} beds {bm:.0f} ± {bse:.0f} N: {100 * (fm / bm - 1):+.1f} %{se}")
+        known = [(r, 1.0) for r in mine if r["phi"]] + [(r, 0.0) for r in theirs if r["phi"]]
+        if sum(x for _, x in known) < 2 or sum(1 - x for _, x in known) < 2:
+            continue
+        phi = np.array([r["phi"] for r, _ in known])
+        y = np.array([r["Fn0"] for r, _ in known])
+        x = np.column_stack([np.ones(len(y)), phi - phi.mean(), [v for _, v in known]])
+        coef, *_ = np.linalg.lstsq(x, y, rcond=None)
+        dof = len(y) - 3
+        if dof < 1:
+            continue
+        resid = y - x @ coef
+        cov = np.linalg.inv(x.T @ x) * (resid @ resid) / dof
+        base = coef[0]  # the 0.07 m slice at the beds' mean solid fraction
+        print(f"  with the solid fraction, over the {len(y)} beds with their files "
+              f"({int(sum(v for _, v in known))} and {int(sum(1 - v for _, v in known))}): "
+              f"{100 * coef[2] / base:+.1f} % ± {100 * math.sqrt(cov[2, 2]) / base:.1f} %, "
+              f"{coef[1] / 1000:.0f} N per 0.001 of solid fraction; mean solid fraction "
+              f"{statistics.fmean(r['phi'] for r, v in known if v):.4f} against "
+              f"{statistics.fmean(r['phi'] for r, v in known if not v):.4f}")
