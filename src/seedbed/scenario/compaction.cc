@@ -106,6 +106,18 @@ double Max(const std::vector<double>& v) {
   return v.empty() ? 0 : *std::max_element(v.begin(), v.end());
 }
 
+// A window over which Fn still rises has no steady level: its mean depends on where t1 falls
+// on the rise and on how long the bed is.
+void WarnIfNotSteady(const WindowTrend& trend) {
+  if (std::abs(trend.rise) <= std::max(kSteadyRise, 3 * trend.rise_se)) return;
+  log::Warning("compact: Fn ", trend.rise > 0 ? "rises" : "falls", " by ",
+               std::lround(100 * std::abs(trend.rise)), " % (+- ", std::lround(100 * trend.rise_se),
+               " %) over the full-contact window (", std::lround(trend.slope), " N per m over ",
+               std::lround(trend.travel * 1e3),
+               " mm of travel): no steady level, so Fn0 depends on the bed's length "
+               "(docs/convergence.md, \"Fn along the travel\")");
+}
+
 }  // namespace
 
 std::string CompactionResult::Describe() const {
@@ -307,6 +319,8 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
     if (running) {
       roller_series();
       result.window = DetectContactWindow(result.time_s, result.Fn_N, opt.window);
+      WarnIfNotSteady(
+          TrendOverWindow(result.time_s, result.roller_x_m, result.Fn_N, result.window));
       // Probes: evenly over the track the roller compacted in t1..t2, two staggered rows.
       const double x_a = std::max(roller_motion.PositionAt(result.window.t1).x(), R);
       const double x_b = std::min(roller_motion.PositionAt(result.window.t2).x(), bin.length - R);
@@ -378,6 +392,7 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
   result.probe_dt_s = world.dt();  // the step the probe phase ended with
   roller_series();
   result.window = DetectContactWindow(result.time_s, result.Fn_N, opt.window);
+  result.Fn_trend = TrendOverWindow(result.time_s, result.roller_x_m, result.Fn_N, result.window);
   result.Fn0_N = result.window.mean;
   result.Fn0_std_N = result.window.std;
   {
@@ -442,6 +457,8 @@ void WriteCompactionResult(io::Group& g, const CompactionResult& r) {
   g.SetAttribute("Fn0_N", r.Fn0_N);
   g.SetAttribute("Fn0_std_N", r.Fn0_std_N);
   g.SetAttribute("draught_N", r.draught_mean_N);
+  g.SetAttribute("Fn_slope_N_per_m", r.Fn_trend.slope);
+  g.SetAttribute("Fn_rise", r.Fn_trend.rise);
   g.SetAttribute("t0_s", r.window.t0);
   g.SetAttribute("t1_s", r.window.t1);
   g.SetAttribute("t2_s", r.window.t2);
@@ -520,6 +537,8 @@ CompactionResult ReadCompactionResult(const io::Group& g) {
   }
   r.Fp_mean_N = probes.ReadVector<double>("Fp_mean", r.probe_time_s.size());
   r.SC_probe_kPa = probes.ReadVector<double>("SC");
+  // From the series, so that files written before the attributes have it too.
+  r.Fn_trend = TrendOverWindow(r.time_s, r.roller_x_m, r.Fn_N, r.window);
   return r;
 }
 

@@ -97,6 +97,7 @@ struct CompactionResult {
   // Roller, 100 Hz, scaled to the roller length.
   std::vector<double> time_s, Fn_N, draught_N, roller_x_m;
   ContactWindow window;       // of Fn
+  WindowTrend Fn_trend;       // how much Fn still rises with x over t1..t2
   double Fn0_N = 0;           // mean Fn over t1..t2
   double Fn0_std_N = 0;       // standard deviation of Fn over t1..t2
   double draught_mean_N = 0;  // mean draught over t1..t2

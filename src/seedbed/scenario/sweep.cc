@@ -153,6 +153,8 @@ SweepRow SweepRow::FromResult(const CompactionResult& r) {
   row.draught_N = r.draught_mean_N;
   row.t1_s = r.window.t1;
   row.t2_s = r.window.t2;
+  row.Fn_slope_N_per_m = r.Fn_trend.slope;
+  row.Fn_rise = r.Fn_trend.rise;
   row.wall_s = r.wall_s;
   row.steps = static_cast<double>(r.steps);
   row.spheres = r.spheres;
@@ -185,6 +187,8 @@ constexpr Column kColumns[] = {
     {"draught_N", &SweepRow::draught_N, "N"},
     {"t1_s", &SweepRow::t1_s, "s"},
     {"t2_s", &SweepRow::t2_s, "s"},
+    {"Fn_slope_N_per_m", &SweepRow::Fn_slope_N_per_m, "N/m"},
+    {"Fn_rise", &SweepRow::Fn_rise, "1"},
     {"wall_s", &SweepRow::wall_s, "s"},
     {"steps", &SweepRow::steps, "1"},
     {"spheres", &SweepRow::spheres, "1"},

@@ -81,6 +81,8 @@ struct SweepRow {
   double probes = 0;
   double draught_N = 0;
   double t1_s = 0, t2_s = 0;
+  double Fn_slope_N_per_m = 0;  // slope of Fn against x over the window (WindowTrend)
+  double Fn_rise = 0;           // the change it makes over the window, relative to Fn0
   double wall_s = 0;
   double steps = 0;
   double spheres = 0;

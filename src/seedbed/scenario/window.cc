@@ -82,4 +82,51 @@ ContactWindow DetectContactWindow(std::span<const double> t, std::span<const dou
   return w;
 }
 
+WindowTrend TrendOverWindow(std::span<const double> t, std::span<const double> x,
+                            std::span<const double> f, const ContactWindow& w) {
+  if (t.size() != x.size() || t.size() != f.size()) {
+    Fail("contact window: time, position and force records differ in length");
+  }
+  // Centred sums: the slope of f against x by least squares over the window's samples.
+  double n = 0, sx = 0, sf = 0;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < w.t1 || t[k] > w.t2) continue;
+    n += 1, sx += x[k], sf += f[k];
+  }
+  WindowTrend trend;
+  if (n < 2) return trend;
+  const double mx = sx / n, mf = sf / n;
+  double sxx = 0, sxf = 0, lo = x[0], hi = x[0];
+  bool first = true;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < w.t1 || t[k] > w.t2) continue;
+    sxx += (x[k] - mx) * (x[k] - mx);
+    sxf += (x[k] - mx) * (f[k] - mf);
+    if (first) lo = hi = x[k], first = false;
+    lo = std::min(lo, x[k]);
+    hi = std::max(hi, x[k]);
+  }
+  if (!(sxx > 0)) return trend;  // the roller stood still over the window
+  trend.slope = sxf / sxx;
+  trend.travel = hi - lo;
+  if (mf == 0) return trend;
+  trend.rise = trend.slope * trend.travel / mf;
+  // Scatter about the line and its lag-1 autocorrelation, in sample order.
+  double ss = 0, lag = 0, previous = 0;
+  bool have_previous = false;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    if (t[k] < w.t1 || t[k] > w.t2) continue;
+    const double e = f[k] - mf - trend.slope * (x[k] - mx);
+    ss += e * e;
+    if (have_previous) lag += e * previous;
+    previous = e, have_previous = true;
+  }
+  if (n > 2 && ss > 0) {
+    const double r = std::clamp(lag / ss, 0.0, 0.99);
+    const double slope_se = std::sqrt(ss / (n - 2) / sxx * (1 + r) / (1 - r));
+    trend.rise_se = std::abs(slope_se * trend.travel / mf);
+  }
+  return trend;
+}
+
 }  // namespace seedbed::scenario

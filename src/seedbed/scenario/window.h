@@ -42,4 +42,26 @@ struct ContactWindow {
 ContactWindow DetectContactWindow(std::span<const double> time, std::span<const double> force,
                                   const WindowOptions& options = {});
 
+// How much the force still changes inside the window: the least-squares slope of the force
+// against the roller's position x over the samples in [t1, t2], and the change that slope makes
+// over the window's travel relative to the window's mean (0 for a steady level). Fn0 of a force
+// that still rises through the window depends on where t1 falls and on the bed's length
+// (docs/convergence.md, "Fn along the travel").
+// rise_se is the standard error of the rise from the scatter about the line, with the samples
+// counted as n (1 - r) / (1 + r) independent ones for the lag-1 autocorrelation r >= 0 of that
+// scatter (the force fluctuates over several samples).
+struct WindowTrend {
+  double slope = 0;    // [force unit per m]
+  double travel = 0;   // x(t2) - x(t1) [m]
+  double rise = 0;     // slope * travel / mean
+  double rise_se = 0;  // its standard error
+};
+
+// `seedbed compact` warns that the pass has no steady level when the rise exceeds this and
+// three of its standard errors.
+inline constexpr double kSteadyRise = 0.1;
+
+WindowTrend TrendOverWindow(std::span<const double> time, std::span<const double> x,
+                            std::span<const double> force, const ContactWindow& window);
+
 }  // namespace seedbed::scenario

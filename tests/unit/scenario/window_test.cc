@@ -138,5 +138,107 @@ TEST(ContactWindow, RecordsWithoutAWindowAreRefused) {
   EXPECT_ERROR(DetectContactWindow(t8, std::vector<double>(7, 1.0)), "at least 8 force samples");
 }
 
+// The trend over the window: Fn against the roller's x over the samples in [t1, t2].
+struct Travel {
+  std::vector<double> t, x, f;
+};
+
+// The roller at 1 m/s from x = -0.1 m; f(x) inside the window, `outside` elsewhere.
+template <class F>
+Travel Along(double duration, F f, double outside) {
+  Travel s;
+  for (int i = 0; i <= static_cast<int>(std::lround(duration * kRate)); ++i) {
+    const double t = i / kRate, x = -0.1 + t;
+    s.t.push_back(t);
+    s.x.push_back(x);
+    s.f.push_back(x >= 0 && x <= 0.5 ? f(x) : outside);
+  }
+  return s;
+}
+
+ContactWindow WindowOver(double t1, double t2, double mean) {
+  ContactWindow w;
+  w.t1 = t1, w.t2 = t2, w.mean = mean;
+  return w;
+}
+
+TEST(WindowTrend, LinearRiseGivesItsSlopeAndRise) {
+  // Fn = 1000 + 2000 x over x = 0..0.5 m (t = 0.1..0.6 s): mean 1500 N, rise 1000 N.
+  const Travel s = Along(
+      0.8, [](double x) { return 1000 + 2000 * x; }, 9e9);
+  const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6, 1500));
+  EXPECT_NEAR(tr.slope, 2000, 1e-6);
+  EXPECT_NEAR(tr.travel, 0.5, 1e-12);
+  EXPECT_NEAR(tr.rise, 1000.0 / 1500, 1e-9);
+  EXPECT_GT(tr.rise, kSteadyRise);
+}
+
+TEST(WindowTrend, NoisyPlateauIsSteadyWithinItsStandardError) {
+  // 51 samples of white noise of sigma 300 N on 3000 N over 0.5 m: the slope's standard error
+  // is 300 / sqrt(51 * 0.5^2 / 12) = 291 N/m, a rise of 4.9 %. Over 200 draws the rise lies
+  // within 3 of its own standard errors in all but a few, and that error is about 4.9 %.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> noise(0, 300);
+  int outside = 0;
+  double se_sum = 0;
+  for (int draw = 0; draw < 200; ++draw) {
+    const Travel s = Along(
+        0.8, [&](double) { return 3000 + noise(rng); }, 0);
+    const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6, 3000));
+    EXPECT_NEAR(tr.travel, 0.5, 1e-12);
+    if (std::abs(tr.rise) > 3 * tr.rise_se) ++outside;
+    se_sum += tr.rise_se;
+  }
+  EXPECT_LE(outside, 3);  // 0.27 % of 200 expected for Gaussian noise without correlation
+  EXPECT_NEAR(se_sum / 200, 0.049, 0.006);
+}
+
+TEST(WindowTrend, CorrelatedNoiseWidensTheStandardError) {
+  // The same noise averaged over 5 consecutive samples (sigma kept at 300 N): the rise scatters
+  // more than white-noise statistics say, and the lag-1 correction widens rise_se to match.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 300);
+  double var = 0, se = 0;
+  const int draws = 200;
+  for (int draw = 0; draw < draws; ++draw) {
+    std::vector<double> white(90);
+    for (double& v : white) v = noise(rng);
+    int i = 0;
+    const Travel s = Along(
+        0.8,
+        [&](double) {
+          double m = 0;
+          for (int k = 0; k < 5; ++k) m += white[i + k];
+          ++i;
+          return 3000 + m / std::sqrt(5.0);
+        },
+        0);
+    const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6, 3000));
+    var += tr.rise * tr.rise;
+    se += tr.rise_se;
+  }
+  const double sd = std::sqrt(var / draws), mean_se = se / draws;
+  EXPECT_GT(sd, 0.07);  // well above the white-noise 4.9 %
+  EXPECT_NEAR(mean_se / sd, 1.0, 0.3);
+}
+
+TEST(WindowTrend, FallingForceAndSamplesOutsideTheWindow) {
+  // A fall inside the window; the samples outside (1e9 N) must not count.
+  const Travel s = Along(
+      0.8, [](double x) { return 5000 - 4000 * x; }, 1e9);
+  const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6, 4000));
+  EXPECT_NEAR(tr.slope, -4000, 1e-6);
+  EXPECT_NEAR(tr.rise, -4000 * 0.5 / 4000, 1e-9);
+}
+
+TEST(WindowTrend, StandingRollerAndBadRecords) {
+  const std::vector<double> t = {0, 0.01, 0.02, 0.03}, x(4, 0.2), f = {1, 2, 3, 4};
+  const WindowTrend tr = TrendOverWindow(t, x, f, WindowOver(0, 0.03, 2.5));
+  EXPECT_EQ(tr.slope, 0);
+  EXPECT_EQ(tr.rise, 0);
+  EXPECT_ERROR(TrendOverWindow(t, std::vector<double>(3, 0.0), f, WindowOver(0, 0.03, 2.5)),
+               "differ in length");
+}
+
 }  // namespace
 }  // namespace seedbed::scenario
