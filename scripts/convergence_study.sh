@@ -51,6 +51,7 @@ declare -A variants=(
   [deep_p4]="--set bed.depth_m=0.4 --set probes.count=4"
   [deep_wide2_p4]="--set bed.depth_m=0.4 --set bed.width_m=0.14 --set probes.count=4"
   [deep_long_p4]="--set bed.depth_m=0.4 --set bed.length_m=1.2 --set probes.count=4"
+  [deep_long2_p4]="--set bed.depth_m=0.4 --set bed.length_m=1.6 --set probes.count=4"
   [base_p19]="$d03 $p19"
   [shallow_p19]="$shallow $p19"
   [shallow_dt2_p19]="$shallow $p19 --set time_step.steps_per_contact=40"
@@ -64,7 +65,8 @@ declare -A bed_of=([base_p19]=base [base_dt2]=base [base_dt4]=base [base_dt_rayl
                    [shallow_long_probe_dt]=shallow_long [shallow_p19]=shallow [shallow_dt2_p19]=shallow
                    [shallow_seed2_p19]=shallow_seed2 [shallow_wide_p19]=shallow_wide
                    [shallow_wide2_p19]=shallow_wide2 [deep_p4]=deep
-                   [deep_wide2_p4]=deep_wide2 [deep_long_p4]=deep_long)
+                   [deep_wide2_p4]=deep_wide2 [deep_long_p4]=deep_long
+                   [deep_long2_p4]=deep_long2)
 done_pass() {
   [[ -f "$1" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$1','r') else 1)"
 }
