@@ -3,8 +3,10 @@
 # paper's 0.4 m of soil; the five fragment-soil clods at scale 0.6-1.5; EEPA with the paper's
 # parameters; four probes. docs/convergence.md is the study behind these sizes: at h = 120 mm a
 # floor 0.3 m down raised Fn0 by a fifth and SC by about a seventh (15 and 14 beds), while at h = 40 mm the two
-# depths gave the same Fn0; the width and the length are not yet decided. The paper's full bin
-# is configs/full_bin.yaml.
+# depths gave the same Fn0. Twice the width gives the same Fn at the same roller positions. The
+# length is not converged: Fn still rises when the roller stops, so Fn0 grows with the slice's
+# length (compact warns; docs/convergence.md, "Fn along the travel"). The paper's full bin is
+# configs/full_bin.yaml.
 #   seedbed bed configs/slice.yaml --out out/slice/bed.h5
 #   seedbed compact configs/slice.yaml --bed out/slice/bed.h5 --speed 1.0 --depth 40 --out out/slice/pass.h5
 seed: 1

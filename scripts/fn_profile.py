@@ -5,15 +5,16 @@ reaches a steady level, and where the full-contact window t1..t2 lies on it.
 Usage: /usr/bin/python3 scripts/fn_profile.py NAME=PASS_H5[,PASS_H5...] [NAME=...]
            [--bin 0.05] [--plot OUT.png] [--csv OUT.csv] [--from X0 --to X1] [--before-stop]
 
-For each group: the mean of Fn (and of the draught) over the samples from t0 to t2 whose roller
-centre x (m from the start wall; the roller's bottom crosses the wall at x = 0) falls in each
-bin, averaged over the group's passes; the mean position of t1 and t2; the window's Fn0; and,
-with --from/--to, the mean Fn over that x range, per pass and over the group, which does not
-depend on where the detection put t1. --plot draws Fn(x) of each group, with the windows;
---csv writes the bins (group,x_m,passes,Fn_N,draught_N; x_m the bin's centre). With
---before-stop, x is counted from where the roller stops (x - x_stop, negative), which stands
-`roller.exit_gap_m` from the far wall on every bed length: slices of different lengths then
-line up by their distance from the far wall.
+For each group: the mean of Fn (and of the draught) over the samples of the contact period t0..t3
+while the roller travels (not after it has stopped), whose roller centre x (m from the start wall; the
+roller's bottom crosses the wall at x = 0) falls in each bin, averaged over the group's passes;
+the mean position of t1 and t2; the window's Fn0; and, with --from/--to, the mean Fn over that
+x range, per pass and over the group, which does not depend on where the detection put t1.
+--plot draws Fn(x) of each group and its Fn0 over its window; --csv writes the bins
+(group,x_m,passes,Fn_N,draught_N; x_m the bin's centre). With --before-stop, x is counted from
+where the roller stops (x - x_stop, negative), which stands `roller.exit_gap_m` from the far
+wall on every bed length: slices of different lengths then line up by their distance from the
+far wall.
 """
 import argparse
 import math
@@ -31,14 +32,14 @@ def load(path):
         a = c.attrs
         return dict(t=c["roller/time"][()], x=c["roller/x"][()], Fn=c["roller/Fn"][()],
                     draught=c["roller/draught"][()], t0=a["t0_s"], t1=a["t1_s"], t2=a["t2_s"],
-                    Fn0=float(a["Fn0_N"]))
+                    t3=a["t3_s"], Fn0=float(a["Fn0_N"]))
 
 
 def profile(passes, key, width):
     """Bin index -> mean over the passes of each pass's mean in the bin."""
     per_bin = {}
     for p in passes:
-        m = (p["t"] >= p["t0"]) & (p["t"] <= p["t2"])
+        m = travelling(p)
         bins = bin_of(p["x"][m], width)
         for b in np.unique(bins):
             per_bin.setdefault(int(b), []).append(float(p[key][m][bins == b].mean()))
@@ -46,6 +47,12 @@ def profile(passes, key, width):
 
 
 BEFORE_STOP = False
+
+
+def travelling(p):
+    """The samples of the contact period t0..t3 while the roller moves on (not those after it
+    has stopped): past t2 too, where the far wall's influence shows."""
+    return (p["t"] >= p["t0"]) & (p["t"] <= p["t3"]) & (p["x"] < p["x"].max() - 1e-6)
 
 
 def bin_of(x, width):
@@ -97,8 +104,7 @@ def main():
         if args.x0 is not None and args.x1 is not None:
             fixed = []
             for p in passes:
-                m = (p["x"] >= args.x0) & (p["x"] <= args.x1) & (p["t"] >= p["t0"]) & \
-                    (p["t"] <= p["t2"])
+                m = travelling(p) & (p["x"] >= args.x0) & (p["x"] <= args.x1)
                 if m.any():
                     fixed.append(float(p["Fn"][m].mean()))
             if fixed:
@@ -115,7 +121,7 @@ def main():
                 fn, dr = profile(passes, "Fn", args.bin), profile(passes, "draught", args.bin)
                 counts = {}
                 for p in passes:
-                    m = (p["t"] >= p["t0"]) & (p["t"] <= p["t2"])
+                    m = travelling(p)
                     for b in np.unique(bin_of(p["x"][m], args.bin)):
                         counts[int(b)] = counts.get(int(b), 0) + 1
                 for b in fn:
@@ -134,13 +140,15 @@ def main():
             xs = [(b + 0.5) * args.bin for b in prof]
             line, = ax.plot(xs, list(prof.values()), marker="o", ms=3,
                             label=f"{name} ({len(passes)})")
+            # The window and its mean: Fn0 drawn over t1..t2 (mean positions over the passes).
             x1 = statistics.fmean(at(p, p["t1"]) for p in passes)
             x2 = statistics.fmean(at(p, p["t2"]) for p in passes)
-            ax.axvspan(x1, x2, color=line.get_color(), alpha=0.08)
+            ax.hlines(statistics.fmean(p["Fn0"] for p in passes), x1, x2,
+                      color=line.get_color(), linestyles="--", lw=1.2)
         ax.set_xlabel("roller centre x from where it stops (m)" if BEFORE_STOP
                       else "roller centre x from the start wall (m)")
         ax.set_ylabel("Fn on the 1100 mm roller (N)")
-        ax.set_title("Fn against the roller's position (shaded: mean window t1..t2)")
+        ax.set_title("Fn against the roller's position (dashed: Fn0 over the window t1..t2)")
         ax.grid(alpha=0.3)
         ax.legend()
         fig.tight_layout()
