@@ -459,6 +459,7 @@ void WriteCompactionResult(io::Group& g, const CompactionResult& r) {
   g.SetAttribute("draught_N", r.draught_mean_N);
   g.SetAttribute("Fn_slope_N_per_m", r.Fn_trend.slope);
   g.SetAttribute("Fn_rise", r.Fn_trend.rise);
+  g.SetAttribute("Fn_rise_se", r.Fn_trend.rise_se);
   g.SetAttribute("t0_s", r.window.t0);
   g.SetAttribute("t1_s", r.window.t1);
   g.SetAttribute("t2_s", r.window.t2);

@@ -155,6 +155,7 @@ SweepRow SweepRow::FromResult(const CompactionResult& r) {
   row.t2_s = r.window.t2;
   row.Fn_slope_N_per_m = r.Fn_trend.slope;
   row.Fn_rise = r.Fn_trend.rise;
+  row.Fn_rise_se = r.Fn_trend.rise_se;
   row.wall_s = r.wall_s;
   row.steps = static_cast<double>(r.steps);
   row.spheres = r.spheres;
@@ -189,6 +190,7 @@ constexpr Column kColumns[] = {
     {"t2_s", &SweepRow::t2_s, "s"},
     {"Fn_slope_N_per_m", &SweepRow::Fn_slope_N_per_m, "N/m"},
     {"Fn_rise", &SweepRow::Fn_rise, "1"},
+    {"Fn_rise_se", &SweepRow::Fn_rise_se, "1"},
     {"wall_s", &SweepRow::wall_s, "s"},
     {"steps", &SweepRow::steps, "1"},
     {"spheres", &SweepRow::spheres, "1"},

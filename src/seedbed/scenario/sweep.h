@@ -83,6 +83,7 @@ struct SweepRow {
   double t1_s = 0, t2_s = 0;
   double Fn_slope_N_per_m = 0;  // slope of Fn against x over the window (WindowTrend)
   double Fn_rise = 0;           // the change it makes over the window, relative to Fn0
+  double Fn_rise_se = 0;        // its standard error
   double wall_s = 0;
   double steps = 0;
   double spheres = 0;

@@ -32,30 +32,16 @@ using seedbed::testing::TinySweep;
 
 // The /compaction group of a pass file as docs/scenario.md documents it: attributes, then
 // datasets. A dataset or attribute added to WriteCompactionResult must be added here and there.
-const std::vector<std::string> kCompactionAttributes = {"speed_mps",
-                                                        "depth_mm",
-                                                        "surface_height_m",
-                                                        "slice_width_m",
-                                                        "force_scale",
-                                                        "Fn0_N",
-                                                        "Fn0_std_N",
-                                                        "draught_N",
-                                                        "Fn_slope_N_per_m",
-                                                        "Fn_rise",
-                                                        "t0_s",
-                                                        "t1_s",
-                                                        "t2_s",
-                                                        "t3_s",
-                                                        "SC_kPa",
-                                                        "SC_mean_kPa",
-                                                        "SC_std_kPa",
-                                                        "probe_dt_s",
-                                                        "clumps",
-                                                        "spheres",
-                                                        "steps",
-                                                        "wall_s",
-                                                        "sphere_steps_per_s",
-                                                        "description"};
+const std::vector<std::string> kCompactionAttributes = {
+    "speed_mps",     "depth_mm",    "surface_height_m",
+    "slice_width_m", "force_scale", "Fn0_N",
+    "Fn0_std_N",     "draught_N",   "Fn_slope_N_per_m",
+    "Fn_rise",       "Fn_rise_se",  "t0_s",
+    "t1_s",          "t2_s",        "t3_s",
+    "SC_kPa",        "SC_mean_kPa", "SC_std_kPa",
+    "probe_dt_s",    "clumps",      "spheres",
+    "steps",         "wall_s",      "sphere_steps_per_s",
+    "description"};
 const std::vector<std::string> kCompactionDatasets = {
     "roller/time",  "roller/Fn",    "roller/draught", "roller/x",
     "probes/x",     "probes/y",     "probes/surface", "probes/time",
