@@ -121,11 +121,9 @@ double MeanStandardError(std::span<const double> x, double* effective) {
   const std::size_t n = x.size();
   if (n < 2) Fail("standard error of a mean: need at least 2 samples, got ", n);
   const double mean = std::accumulate(x.begin(), x.end(), 0.0) / n;
-  double c0 = 0, c1 = 0;
+  double c0 = 0;
   for (std::size_t i = 0; i < n; ++i) c0 += (x[i] - mean) * (x[i] - mean);
-  for (std::size_t i = 0; i + 1 < n; ++i) c1 += (x[i] - mean) * (x[i + 1] - mean);
-  const double r1 = c0 > 0 ? std::clamp(c1 / c0, 0.0, 0.99) : 0.0;
-  const double n_eff = n * (1 - r1) / (1 + r1);
+  const double n_eff = EffectiveSamples(x);
   if (effective != nullptr) *effective = n_eff;
   const double s = std::sqrt(c0 / (n - 1));
   return s / std::sqrt(n_eff);

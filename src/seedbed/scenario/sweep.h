@@ -136,8 +136,7 @@ SweepResult RunSweep(const Config& root, const SweepOptions& options);
 std::string PointName(double depth_mm, double speed_mps);
 
 // Standard error of the mean of a correlated series (a force record): s / sqrt(n_eff) with
-// n_eff = n (1 - r1) / (1 + r1), r1 the lag-1 autocorrelation clipped to [0, 0.99] (an AR(1)
-// process; negative correlation is not credited). `effective` receives n_eff. Error for n < 2.
+// n_eff = EffectiveSamples (scenario/window.h). `effective` receives n_eff. Error for n < 2.
 double MeanStandardError(std::span<const double> samples, double* effective = nullptr);
 
 // The datasets of the merged file's /results group, in order (docs/scenario.md lists each).

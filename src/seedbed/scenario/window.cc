@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <vector>
 
 #include "seedbed/core/error.h"
@@ -82,48 +83,52 @@ ContactWindow DetectContactWindow(std::span<const double> t, std::span<const dou
   return w;
 }
 
+double EffectiveSamples(std::span<const double> x) {
+  const std::size_t n = x.size();
+  if (n < 2) return static_cast<double>(n);
+  const double mean = std::accumulate(x.begin(), x.end(), 0.0) / n;
+  double c0 = 0, c1 = 0;
+  for (std::size_t i = 0; i < n; ++i) c0 += (x[i] - mean) * (x[i] - mean);
+  for (std::size_t i = 0; i + 1 < n; ++i) c1 += (x[i] - mean) * (x[i + 1] - mean);
+  const double r1 = c0 > 0 ? std::clamp(c1 / c0, 0.0, 0.99) : 0.0;
+  return n * (1 - r1) / (1 + r1);
+}
+
 WindowTrend TrendOverWindow(std::span<const double> t, std::span<const double> x,
                             std::span<const double> f, const ContactWindow& w) {
   if (t.size() != x.size() || t.size() != f.size()) {
     Fail("contact window: time, position and force records differ in length");
   }
-  // Centred sums: the slope of f against x by least squares over the window's samples.
-  double n = 0, sx = 0, sf = 0;
+  std::vector<double> xs, fs;  // the window's samples
   for (std::size_t k = 0; k < t.size(); ++k) {
-    if (t[k] < w.t1 || t[k] > w.t2) continue;
-    n += 1, sx += x[k], sf += f[k];
+    if (t[k] >= w.t1 && t[k] <= w.t2) xs.push_back(x[k]), fs.push_back(f[k]);
   }
   WindowTrend trend;
+  const std::size_t n = xs.size();
   if (n < 2) return trend;
-  const double mx = sx / n, mf = sf / n;
-  double sxx = 0, sxf = 0, lo = x[0], hi = x[0];
-  bool first = true;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (t[k] < w.t1 || t[k] > w.t2) continue;
-    sxx += (x[k] - mx) * (x[k] - mx);
-    sxf += (x[k] - mx) * (f[k] - mf);
-    if (first) lo = hi = x[k], first = false;
-    lo = std::min(lo, x[k]);
-    hi = std::max(hi, x[k]);
+  // The slope of f against x by least squares, from centred sums.
+  const double mx = std::accumulate(xs.begin(), xs.end(), 0.0) / n;
+  const double mf = std::accumulate(fs.begin(), fs.end(), 0.0) / n;
+  double sxx = 0, sxf = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    sxx += (xs[k] - mx) * (xs[k] - mx);
+    sxf += (xs[k] - mx) * (fs[k] - mf);
   }
   if (!(sxx > 0)) return trend;  // the roller stood still over the window
   trend.slope = sxf / sxx;
-  trend.travel = hi - lo;
+  const auto [lo, hi] = std::minmax_element(xs.begin(), xs.end());
+  trend.travel = *hi - *lo;
   if (mf == 0) return trend;
   trend.rise = trend.slope * trend.travel / mf;
-  // Scatter about the line and its lag-1 autocorrelation, in sample order.
-  double ss = 0, lag = 0, previous = 0;
-  bool have_previous = false;
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    if (t[k] < w.t1 || t[k] > w.t2) continue;
-    const double e = f[k] - mf - trend.slope * (x[k] - mx);
-    ss += e * e;
-    if (have_previous) lag += e * previous;
-    previous = e, have_previous = true;
+  // The scatter about the line, its samples counted as the independent ones they are worth.
+  std::vector<double> e(n);
+  double ss = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    e[k] = fs[k] - mf - trend.slope * (xs[k] - mx);
+    ss += e[k] * e[k];
   }
   if (n > 2 && ss > 0) {
-    const double r = std::clamp(lag / ss, 0.0, 0.99);
-    const double slope_se = std::sqrt(ss / (n - 2) / sxx * (1 + r) / (1 - r));
+    const double slope_se = std::sqrt(ss / (n - 2) / sxx * n / EffectiveSamples(e));
     trend.rise_se = std::abs(slope_se * trend.travel / mf);
   }
   return trend;

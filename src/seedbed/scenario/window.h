@@ -48,8 +48,7 @@ ContactWindow DetectContactWindow(std::span<const double> time, std::span<const 
 // that still rises through the window depends on where t1 falls and on the bed's length
 // (docs/convergence.md, "Fn along the travel").
 // rise_se is the standard error of the rise from the scatter about the line, with the samples
-// counted as n (1 - r) / (1 + r) independent ones for the lag-1 autocorrelation r >= 0 of that
-// scatter (the force fluctuates over several samples).
+// counted as EffectiveSamples of that scatter (the force fluctuates over several samples).
 struct WindowTrend {
   double slope = 0;    // [force unit per m]
   double travel = 0;   // x(t2) - x(t1) [m]
@@ -63,5 +62,10 @@ inline constexpr double kSteadyRise = 0.1;
 
 WindowTrend TrendOverWindow(std::span<const double> time, std::span<const double> x,
                             std::span<const double> force, const ContactWindow& window);
+
+// The number of independent samples a correlated series (a force record) is worth, as for an
+// AR(1) process: n (1 - r1) / (1 + r1), r1 its lag-1 autocorrelation about its mean clipped to
+// [0, 0.99] (negative correlation is not credited). n for fewer than 2 samples or no scatter.
+double EffectiveSamples(std::span<const double> samples);
 
 }  // namespace seedbed::scenario

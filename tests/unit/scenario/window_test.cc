@@ -156,9 +156,9 @@ Travel Along(double duration, F f, double outside) {
   return s;
 }
 
-ContactWindow WindowOver(double t1, double t2, double mean) {
+ContactWindow WindowOver(double t1, double t2) {
   ContactWindow w;
-  w.t1 = t1, w.t2 = t2, w.mean = mean;
+  w.t1 = t1, w.t2 = t2;
   return w;
 }
 
@@ -166,7 +166,7 @@ TEST(WindowTrend, LinearRiseGivesItsSlopeAndRise) {
   // Fn = 1000 + 2000 x over x = 0..0.5 m (t = 0.1..0.6 s): mean 1500 N, rise 1000 N.
   const Travel s = Along(
       0.8, [](double x) { return 1000 + 2000 * x; }, 9e9);
-  const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6, 1500));
+  const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6));
   EXPECT_NEAR(tr.slope, 2000, 1e-6);
   EXPECT_NEAR(tr.travel, 0.5, 1e-12);
   EXPECT_NEAR(tr.rise, 1000.0 / 1500, 1e-9);
@@ -184,7 +184,7 @@ TEST(WindowTrend, NoisyPlateauIsSteadyWithinItsStandardError) {
   for (int draw = 0; draw < 200; ++draw) {
     const Travel s = Along(
         0.8, [&](double) { return 3000 + noise(rng); }, 0);
-    const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6, 3000));
+    const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6));
     EXPECT_NEAR(tr.travel, 0.5, 1e-12);
     if (std::abs(tr.rise) > 3 * tr.rise_se) ++outside;
     se_sum += tr.rise_se;
@@ -213,7 +213,7 @@ TEST(WindowTrend, CorrelatedNoiseWidensTheStandardError) {
           return 3000 + m / std::sqrt(5.0);
         },
         0);
-    const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6, 3000));
+    const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6));
     var += tr.rise * tr.rise;
     se += tr.rise_se;
   }
@@ -226,17 +226,17 @@ TEST(WindowTrend, FallingForceAndSamplesOutsideTheWindow) {
   // A fall inside the window; the samples outside (1e9 N) must not count.
   const Travel s = Along(
       0.8, [](double x) { return 5000 - 4000 * x; }, 1e9);
-  const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6, 4000));
+  const WindowTrend tr = TrendOverWindow(s.t, s.x, s.f, WindowOver(0.1, 0.6));
   EXPECT_NEAR(tr.slope, -4000, 1e-6);
   EXPECT_NEAR(tr.rise, -4000 * 0.5 / 4000, 1e-9);
 }
 
 TEST(WindowTrend, StandingRollerAndBadRecords) {
   const std::vector<double> t = {0, 0.01, 0.02, 0.03}, x(4, 0.2), f = {1, 2, 3, 4};
-  const WindowTrend tr = TrendOverWindow(t, x, f, WindowOver(0, 0.03, 2.5));
+  const WindowTrend tr = TrendOverWindow(t, x, f, WindowOver(0, 0.03));
   EXPECT_EQ(tr.slope, 0);
   EXPECT_EQ(tr.rise, 0);
-  EXPECT_ERROR(TrendOverWindow(t, std::vector<double>(3, 0.0), f, WindowOver(0, 0.03, 2.5)),
+  EXPECT_ERROR(TrendOverWindow(t, std::vector<double>(3, 0.0), f, WindowOver(0, 0.03)),
                "differ in length");
 }
 
