@@ -6,5 +6,5 @@ bed:
   width_m: 1.7
   depth_m: 0.4
   periodic: false
-# The paper's 19 probes: over the full track they stand far apart (configs/slice.yaml has 7).
+# The paper's 19 probes: over the full track they stand far apart (configs/slice.yaml has 4).
 probes: {count: 19}

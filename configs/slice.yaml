@@ -1,17 +1,17 @@
-# The default representative slice of the paper's soil bin (SPEC section 4): 0.8 m of travel,
-# 0.07 m across the roller axis (periodic: forces are scaled to the 1100 mm roller) and the
-# paper's 0.4 m of soil; the five fragment-soil clods at scale 0.6-1.5; EEPA with the paper's
+# The default representative slice of the paper's soil bin (SPEC section 4): the paper's 3 m of
+# travel and 0.4 m of soil, 0.07 m across the roller axis (periodic: forces are scaled to the
+# 1100 mm roller); the five fragment-soil clods at scale 0.6-1.5; EEPA with the paper's
 # parameters; four probes. docs/convergence.md is the study behind these sizes: at h = 120 mm a
-# floor 0.3 m down raised Fn0 by a fifth and SC by about a seventh (15 and 14 beds), while at h = 40 mm the two
-# depths gave the same Fn0. Twice the width gives the same Fn at the same roller positions. The
-# length is not converged: Fn still rises when the roller stops, so Fn0 grows with the slice's
-# length (compact warns; docs/convergence.md, "Fn along the travel"). The paper's full bin is
-# configs/full_bin.yaml.
+# floor 0.3 m down raised Fn0 by a fifth and SC by about a seventh (15 and 14 beds); twice the
+# width gives the same Fn at the same roller positions; and Fn rises along the travel, so Fn0
+# grows with the length: 0.8 m of bed (configs/slice_short.yaml, the default until then and four
+# times cheaper) gives 30 % less Fn0 at h = 120 mm than 3 m, 1.6 m 7 % less. The paper's full
+# bin is configs/full_bin.yaml.
 #   seedbed bed configs/slice.yaml --out out/slice/bed.h5
 #   seedbed compact configs/slice.yaml --bed out/slice/bed.h5 --speed 1.0 --depth 40 --out out/slice/pass.h5
 seed: 1
 bed:
-  length_m: 0.8
+  length_m: 3.0
   width_m: 0.07
   depth_m: 0.4
 materials:

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The convergence study of docs/convergence.md, at v = 1.0 m/s and h = 40 (and 100) mm: the
-# 0.3 m slice (`base`: configs/slice.yaml, 0.8 x 0.07 m and 7 probes, with 0.3 m of soil, the
+# 0.3 m slice (`base`: configs/slice.yaml at 0.8 x 0.07 m and 7 probes, with 0.3 m of soil, the
 # default until the study moved it to the paper's 0.4 m and its probes to four) against a
 # deeper and a shallower one and, at that shallower depth (0.2 m), a wider, a longer slice, a
 # smaller time step and another random bed; and the same slices with the paper's 19 probes,
@@ -17,8 +17,10 @@ seedbed=${SEEDBED:-build/bin/seedbed}
 depths=${DEPTHS:-40 100}
 out=${OUT:-out/convergence}
 mkdir -p "$out"
-# Every variant names its depth and its probe count, so that a variant stays the same slice
-# whatever the default (a later --set of the same key wins).
+# Every variant names its depth and its probe count, and runs on 0.8 m of travel unless it sets
+# its own length (the default until the length result made it the paper's 3 m), so that a
+# variant stays the same slice whatever the default (a later --set of the same key wins).
+l08="--set bed.length_m=0.8"
 p7="--set probes.count=7"
 p19="--set probes.count=19"
 shallow="--set bed.depth_m=0.2 $p7"
@@ -80,7 +82,7 @@ all="$all shallow_wide2 shallow_wide2_p19 shallow_long shallow_wide shallow_seed
 all="$all base_probe_dt shallow_probe_dt shallow_long_probe_dt base_approach1um deep base_seed2"
 for name in ${VARIANTS:-$all}; do
   for seed in ${SEEDS:-none}; do
-    args=${variants[$name]}
+    args="$l08 ${variants[$name]}"
     suffix=""
     if [[ $seed != none ]]; then
       args="$args --set seed=$seed"

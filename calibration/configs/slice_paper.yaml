@@ -1,7 +1,9 @@
 # Calibrate the default slice (configs/slice.yaml) to the paper's DEM curves Fn0(h, v) and
 # SC(h, v) (SPEC section 4), the five default free parameters (surface energy, plasticity ratio,
-# shear modulus, friction, rolling friction). Each DEM run is a slice bed and nine passes: hours
-# per run on one core, so run it on many (dem.workers, or mpirun). docs/calibration.md.
+# shear modulus, friction, rolling friction). Each DEM run is a slice bed and nine passes: on
+# the 3 m slice a bed took 36 minutes and a pass 24 on two cores, so run it on many cores
+# (dem.workers, or mpirun); scenario: ../../configs/slice_short.yaml (0.8 m) costs about a
+# quarter, with a lower Fn0 at the deep points (docs/convergence.md). docs/calibration.md.
 #   seedbed calibrate calibration/configs/slice_paper.yaml --out out/slice_calib.h5
 #   mpirun -n 17 seedbed calibrate calibration/configs/slice_paper.yaml --out out/slice_calib.h5
 scenario: ../../configs/slice.yaml
