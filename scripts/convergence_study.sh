@@ -57,7 +57,9 @@ declare -A variants=(
   # The paper's bin length (3 m), and on the same bed the roller stopping 0.6 m instead of one
   # diameter from the far wall, to separate the travel from the wall ahead.
   [deep_long3_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4"
-  [deep_long3_gap_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4 --set roller.exit_gap_m=0.6 --set output.snapshot_interval_s=0.1"
+  [deep_long3_gap_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4 --set roller.exit_gap_m=0.6"
+  # The paper's 19 probes on the 3 m slice, where they stand 105 mm apart along the track.
+  [deep_long3_p19]="--set bed.depth_m=0.4 --set bed.length_m=3.0 $p19"
   [base_p19]="$d03 $p19"
   [shallow_p19]="$shallow $p19"
   [shallow_dt2_p19]="$shallow $p19 --set time_step.steps_per_contact=40"
@@ -73,7 +75,7 @@ declare -A bed_of=([base_p19]=base [base_dt2]=base [base_dt4]=base [base_dt_rayl
                    [shallow_wide2_p19]=shallow_wide2 [deep_p4]=deep
                    [deep_wide2_p4]=deep_wide2 [deep_long_p4]=deep_long
                    [deep_long2_p4]=deep_long2 [deep_long3_p4]=deep_long3
-                   [deep_long3_gap_p4]=deep_long3)
+                   [deep_long3_gap_p4]=deep_long3 [deep_long3_p19]=deep_long3)
 done_pass() {
   [[ -f "$1" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$1','r') else 1)"
 }
