@@ -11,6 +11,8 @@
 //   Integrate/<scene>/<threads>                the dynamics stage (dynamics::AdvanceClumps): per-
 //                                              clump sums, integration, sphere poses, checks
 //   Step/<scene>/<model>/<threads>             World::Step, everything (the engine's throughput)
+//   StepFrozen/<scene>/<model>/2/<percent>     World::Step with that share of the box held
+//                                              (World::SetFrozen), rate over all the spheres
 //
 // items_per_second is in sphere-steps per second (spheres per build for NeighborList). Times
 // are wall-clock (OpenMP threads). Data: SEEDBED_BENCH_DATA (a folder) or bench/data.
@@ -19,6 +21,7 @@
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -207,6 +210,28 @@ void BM_Step(benchmark::State& state, const std::string& scene, const std::strin
   state.counters["contacts_per_sphere"] = 2.0 * w.last_stats().sphere_contacts / spheres;
 }
 
+// World::Step with the clumps beyond a cut along x held (World::SetFrozen, as the active zone
+// of a compaction pass holds them): range(1) percent of the box's length frozen. Items are all
+// the spheres, held or not, so the rate shows what holding saves.
+void BM_StepFrozen(benchmark::State& state, const std::string& scene, const std::string& model) {
+  Bed& bed = CachedBed(scene, model);
+  if (!bed.scene) return state.SkipWithError(bed.error.c_str());
+  omp_set_num_threads(static_cast<int>(state.range(0)));
+  dynamics::World& w = bed.scene->world();
+  const particles::ParticleStore& store = w.store();
+  double lo = 1e300, hi = -1e300;
+  for (const Vec3& x : store.position) lo = std::min(lo, x.x()), hi = std::max(hi, x.x());
+  const double cut = hi - (hi - lo) * static_cast<double>(state.range(1)) / 100.0;
+  std::vector<std::uint8_t> frozen(store.NumClumps());
+  for (std::size_t i = 0; i < frozen.size(); ++i) frozen[i] = store.position[i].x() > cut;
+  w.SetFrozen(frozen);
+  for (auto _ : state) w.Step();
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(store.NumSpheres()));
+  state.counters["frozen_%"] =
+      100.0 * static_cast<double>(w.num_frozen()) / static_cast<double>(store.NumClumps());
+  w.SetFrozen({});  // the cached bed is shared
+}
+
 // Names as in the header: NeighborList/spheres/sweep_and_prune/first, Step/clumps/linear/2, ...
 [[maybe_unused]] const bool kRegistered = [] {
   auto ms = [](benchmark::internal::Benchmark* b) {
@@ -239,6 +264,14 @@ void BM_Step(benchmark::State& state, const std::string& scene, const std::strin
       threads(benchmark::RegisterBenchmark(("Step/" + scene + "/" + model).c_str(), BM_Step, scene,
                                            model));
     }
+  }
+  for (const std::string& scene : scenes) {
+    const std::string model = scene == "clumps" ? "linear" : "eepa";
+    ms(benchmark::RegisterBenchmark(("StepFrozen/" + scene + "/" + model).c_str(), BM_StepFrozen,
+                                    scene, model))
+        ->Args({2, 0})
+        ->Args({2, 50})
+        ->Args({2, 75});
   }
   return true;
 }();

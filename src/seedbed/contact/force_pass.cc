@@ -112,7 +112,7 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
                               const collision::NeighborList& list, double dt,
                               HistoryStore& sphere_history, HistoryStore& geometry_history,
                               SphereForces& sphere_forces, GeometryForces& geometry_forces,
-                              ClumpShares* shares) const {
+                              ClumpShares* shares, const FrozenView* frozen) const {
   const auto& pairs = list.sphere_pairs();
   const auto& gpairs = list.geometry_pairs();
   // After a rebuild the pair indices mean other pairs: every result is written this pass, zero
@@ -164,6 +164,10 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
 
   const ClumpShares even;
   const ClumpShares& by = shares ? *shares : even;
+  // Per sphere, whether its clump is held fixed (null: none is).
+  const std::uint8_t* held =
+      frozen != nullptr && !frozen->sphere.empty() ? frozen->sphere.data() : nullptr;
+  const std::uint8_t* moves = held != nullptr ? frozen->geometry_moves.data() : nullptr;
 
 #pragma omp parallel reduction(+ : n_contacts, n_gcontacts, narrow_s, model_s) \
     reduction(max : max_rel) if (pairs.size() + gpairs.size() > 8 * kBlock)
@@ -193,6 +197,11 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
           // Sphere b and its clump lie anywhere in the arrays (pairs run in the order of sphere
           // a): ask for them a few pairs ahead.
           if (k + kPrefetch < end) Prefetch(store, pairs[k + kPrefetch]);
+          if (held && (held[pairs[k].sphere_a] & held[pairs[k].sphere_b])) {
+            // Both held: no result, and the history stays as it is.
+            sphere_forces.slot[k] = SphereForces::kNone;
+            continue;
+          }
           ContactState& s = blk.states[n];
           if (!SphereContact(store, pairs[k], period, dt, s, blk.point[n])) {
             // A pair not touching last step has no result already, unless the list is new.
@@ -234,6 +243,10 @@ ForcePassStats ForcePass::Run(const particles::ParticleStore& store,
         int n = 0;
         for (std::int32_t k = begin; k < end; ++k) {
           const collision::GeometryPair& p = gpairs[k];
+          if (held && held[p.sphere] && !moves[p.geometry]) {
+            geometry_forces.slot[k] = GeometryForces::kNone;
+            continue;
+          }
           ContactState& s = blk.states[n];
           if (!GeometryContact(store, geometries[p.geometry], p, period, dt, s, blk.arm_a[n],
                                blk.arm_b[n])) {

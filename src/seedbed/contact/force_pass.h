@@ -124,8 +124,17 @@ class ClumpShares {
   std::vector<Busy> busy_;            // per thread, since the last Rebalance
 };
 
+// Clumps held fixed (dynamics::World::SetFrozen). A pair of two frozen clumps, or of a frozen
+// clump and resting geometry, is not evaluated: it has no result, and its history is kept as it
+// is (nothing moves, so the contact is what it was), to carry on when a side is released. A
+// frozen clump's pairs with a free clump or with moving geometry are evaluated as usual.
+struct FrozenView {
+  std::span<const std::uint8_t> sphere;          // per sphere: its clump is frozen; empty: none
+  std::span<const std::uint8_t> geometry_moves;  // per geometry: it moves or spins
+};
+
 struct ForcePassStats {
-  std::int64_t sphere_contacts = 0;
+  std::int64_t sphere_contacts = 0;  // evaluated (pairs of frozen clumps are not)
   std::int64_t geometry_contacts = 0;
   double max_relative_overlap = 0;  // max over contacts of overlap / sphere radius
   double narrowphase_s = 0;         // thread-seconds spent on overlaps and contact kinematics
@@ -138,12 +147,13 @@ class ForcePass {
   explicit ForcePass(std::vector<const ContactModel*> models);
 
   // With `shares`, the threads take the clumps' pairs by those shares and report their time
-  // to it; without, even shares.
+  // to it; without, even shares. With `frozen`, the pairs it names are skipped (FrozenView).
   ForcePassStats Run(const particles::ParticleStore& store,
                      std::span<const geometry::Geometry> geometries,
                      const collision::NeighborList& list, double dt, HistoryStore& sphere_history,
                      HistoryStore& geometry_history, SphereForces& sphere_forces,
-                     GeometryForces& geometry_forces, ClumpShares* shares = nullptr) const;
+                     GeometryForces& geometry_forces, ClumpShares* shares = nullptr,
+                     const FrozenView* frozen = nullptr) const;
 
   // Elastic energy stored in the touching contacts of the last Run [J] (ContactModel::
   // StoredEnergy; NaN if a model cannot tell).

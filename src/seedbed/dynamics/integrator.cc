@@ -214,7 +214,8 @@ AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
                            const contact::SphereForces& sphere_forces,
                            const contact::GeometryForces& geometry_forces, const Vec3& gravity,
                            double dt, const AdvanceChecks& checks, particles::ParticleStore& store,
-                           PairRuns* runs, contact::ClumpShares* shares) {
+                           PairRuns* runs, contact::ClumpShares* shares,
+                           const std::uint8_t* frozen) {
   const int n = static_cast<int>(store.NumClumps());
   const std::vector<Vec3>* ref = checks.sphere_reference;
   const bool have_ref = ref && ref->size() == store.NumSpheres();
@@ -273,6 +274,7 @@ AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
     }
     SumPairs(lo, hi, pairs, my_runs, gpairs, sphere_forces, geometry_forces, store);
     for (int i = lo; i < hi; ++i) {
+      if (frozen && frozen[i]) continue;  // held where it is: nothing moves, nothing to check
       IntegrateClump(i, gravity, dt, store);
       store.UpdateClumpDerived(i);
       if (have_ref) {

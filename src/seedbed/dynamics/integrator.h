@@ -55,13 +55,15 @@ struct PairRuns {
 // the integration, the new sphere centres, and the checks the next step needs. With `runs`
 // (kept by the caller from step to step) each thread visits only the pairs of its clumps; the
 // sums are the same bits either way. With `shares` (those the force pass used), the threads take
-// the clumps by them and report their time to them; without, even shares.
+// the clumps by them and report their time to them; without, even shares. The clumps with
+// frozen[i] != 0 (per clump; null: none) stay where they are, at rest.
 AdvanceFlags AdvanceClumps(std::span<const collision::SpherePair> pairs,
                            std::span<const collision::GeometryPair> gpairs,
                            const contact::SphereForces& sphere_forces,
                            const contact::GeometryForces& geometry_forces, const Vec3& gravity,
                            double dt, const AdvanceChecks& checks, particles::ParticleStore& store,
-                           PairRuns* runs = nullptr, contact::ClumpShares* shares = nullptr);
+                           PairRuns* runs = nullptr, contact::ClumpShares* shares = nullptr,
+                           const std::uint8_t* frozen = nullptr);
 
 // Free rotation of one body for dt: updates q (body -> world) with L fixed; inv_inertia holds the
 // inverse principal moments. Exposed for tests.

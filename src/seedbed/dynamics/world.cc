@@ -64,7 +64,44 @@ int World::AddClump(const particles::ClumpSpec& spec) {
     Fail("clump material index ", spec.material, " is not a defined material");
   }
   topology_changed_ = true;
-  return store_.AddClump(spec);
+  const int i = store_.AddClump(spec);
+  if (!frozen_.empty()) {
+    frozen_.push_back(0);
+    sphere_frozen_.resize(store_.NumSpheres(), 0);
+  }
+  return i;
+}
+
+void World::SetFrozen(std::span<const std::uint8_t> frozen) {
+  const std::size_t n = store_.NumClumps();
+  if (!frozen.empty() && frozen.size() != n) {
+    throw InternalError("World::SetFrozen: one flag per clump");
+  }
+  std::int64_t count = 0;
+  for (const std::uint8_t f : frozen) count += f ? 1 : 0;
+  if (count == 0) {
+    frozen_.clear();
+    sphere_frozen_.clear();
+    num_frozen_ = 0;
+    return;
+  }
+  if (frozen_.empty()) {
+    frozen_.assign(n, 0);
+    sphere_frozen_.assign(store_.NumSpheres(), 0);
+  }
+  // Called at every step as a zone moves: only the clumps that change are touched.
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t f = frozen[i] ? 1 : 0;
+    if (f == frozen_[i]) continue;
+    frozen_[i] = f;
+    if (f) {
+      store_.velocity[i].setZero();
+      store_.angular_momentum[i].setZero();
+      store_.angular_velocity[i].setZero();
+    }
+    for (int s = store_.first_sphere[i]; s < store_.first_sphere[i + 1]; ++s) sphere_frozen_[s] = f;
+  }
+  num_frozen_ = count;
 }
 
 void World::RemoveClumps(const std::function<bool(int)>& remove) {
@@ -72,6 +109,14 @@ void World::RemoveClumps(const std::function<bool(int)>& remove) {
   // entries aside while they still are those.
   sphere_history_.Detach(list_.SphereKeys(store_));
   std::vector<int> map = store_.RemoveIf(remove);
+  if (!frozen_.empty()) {
+    std::vector<std::uint8_t> kept(store_.NumClumps());
+    for (std::size_t i = 0; i < map.size(); ++i) {
+      if (map[i] >= 0) kept[map[i]] = frozen_[i];
+    }
+    frozen_.clear();
+    SetFrozen(kept);
+  }
   broadphase_->RemoveClumps(map);
   list_.RemoveClumps(map);
   topology_changed_ = true;
@@ -242,8 +287,17 @@ void World::Step() {
   times_.broadphase += Since(t0);
 
   t0 = Clock::now();
+  contact::FrozenView frozen;
+  if (!frozen_.empty()) {
+    geometry_moves_.resize(geometries_.size());
+    for (std::size_t g = 0; g < geometries_.size(); ++g) {
+      geometry_moves_[g] =
+          geometries_[g].velocity.squaredNorm() > 0 || geometries_[g].motion.spin.squaredNorm() > 0;
+    }
+    frozen = {sphere_frozen_, geometry_moves_};
+  }
   stats_ = force_pass_.Run(store_, geometries_, list_, options_.dt, sphere_history_,
-                           geometry_history_, sphere_forces_, geometry_forces_, &shares_);
+                           geometry_history_, sphere_forces_, geometry_forces_, &shares_, &frozen);
   const double pass = Since(t0);
   const double busy = stats_.narrowphase_s + stats_.model_s;
   const double model_share = busy > 0 ? stats_.model_s / busy : 0;
@@ -274,7 +328,8 @@ void World::Step() {
   checks.periodic_axis = options_.periodic.axis;
   const AdvanceFlags flags =
       AdvanceClumps(list_.sphere_pairs(), list_.geometry_pairs(), sphere_forces_, geometry_forces_,
-                    options_.gravity, options_.dt, checks, store_, &pair_runs_, &shares_);
+                    options_.gravity, options_.dt, checks, store_, &pair_runs_, &shares_,
+                    frozen_.empty() ? nullptr : frozen_.data());
   spheres_moved_ = flags.moved;
   if (flags.exited) HandleExits();
   ++step_;
@@ -292,6 +347,9 @@ std::vector<char> World::SupportedClumps() const {
   const int n = static_cast<int>(store_.NumClumps());
   // Contacts of the last step with geometry: resting geometry supports, moving geometry carries.
   std::vector<char> seed(n, 0), carried(n, 0);
+  // A frozen clump is held like resting geometry (its pairs with frozen neighbours have no
+  // result, so it supports itself).
+  for (std::size_t i = 0; i < frozen_.size(); ++i) seed[i] = frozen_[i] ? 1 : 0;
   const auto& gpairs = list_.geometry_pairs();
   if (geometry_forces_.size() == gpairs.size()) {
     for (std::size_t k = 0; k < gpairs.size(); ++k) {

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -91,6 +92,18 @@ class World {
   // Removes clumps for which remove(index) is true; their contacts end.
   void RemoveClumps(const std::function<bool(int)>& remove);
   int AddGeometry(geometry::Geometry g);
+
+  // Holds clumps fixed: frozen[i] != 0 for each clump that is to stay where it is, at rest, from
+  // the next step on (one entry per clump; empty: none). Newly frozen clumps lose their
+  // velocity and spin. A pair of two frozen clumps, or of a frozen clump and resting geometry,
+  // is not evaluated and keeps its history (contact::FrozenView), so a clump released later
+  // carries on from the contacts it had; a frozen clump still pushes on free clumps and on
+  // moving geometry. This is how a scenario confines the work of a step to where something
+  // happens (scenario::ActiveZone). The set is not part of a checkpoint: the scenario sets it
+  // again. Added clumps are free; removed ones take their flag with them.
+  void SetFrozen(std::span<const std::uint8_t> frozen);
+  const std::vector<std::uint8_t>& frozen() const { return frozen_; }
+  std::int64_t num_frozen() const { return num_frozen_; }
   int FindGeometry(const std::string& name) const;  // -1 if absent
 
   // Sets the time step; only before the first step (InternalError after it).
@@ -176,7 +189,11 @@ class World {
   std::int64_t step_ = 0;
   std::int64_t num_removed_ = 0;
   bool topology_changed_ = true;
-  bool spheres_moved_ = true;  // computed while integrating, used by the next step
+  bool spheres_moved_ = true;                 // computed while integrating, used by the next step
+  std::vector<std::uint8_t> frozen_;          // per clump (SetFrozen); empty: none
+  std::vector<std::uint8_t> sphere_frozen_;   // per sphere, from frozen_
+  std::vector<std::uint8_t> geometry_moves_;  // per geometry, at this step
+  std::int64_t num_frozen_ = 0;
 };
 
 }  // namespace seedbed::dynamics
