@@ -21,10 +21,15 @@ mkdir -p "$out"
 # its own length (the default until the length result made it the paper's 3 m), so that a
 # variant stays the same slice whatever the default (a later --set of the same key wins).
 l08="--set bed.length_m=0.8"
+# ... and without the active zone unless it asks for one (scenario/active_zone.h).
+nozone="--set active_zone.enabled=false"
 p7="--set probes.count=7"
 p19="--set probes.count=19"
 shallow="--set bed.depth_m=0.2 $p7"
 d03="--set bed.depth_m=0.3 $p7"
+zone() {  # behind ahead probe_reach [m]
+  echo "--set active_zone.enabled=true --set active_zone.roller_behind_m=$1 --set active_zone.roller_ahead_m=$2 --set active_zone.probe_reach_m=$3"
+}
 declare -A variants=(
   [base]="$d03"
   [shallow]="$shallow"
@@ -60,6 +65,11 @@ declare -A variants=(
   [deep_long3_gap_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4 --set roller.exit_gap_m=0.6"
   # The paper's 19 probes on the 3 m slice, where they stand 105 mm apart along the track.
   [deep_long3_p19]="--set bed.depth_m=0.4 --set bed.length_m=3.0 $p19"
+  # The active zone (scenario/active_zone.h) on the 3 m slice: soil held from 0.5 m behind the
+  # roller's axis and from 0.5, 0.8 or 1.2 m ahead of it, and 0.1 m from the probes.
+  [deep_long3_zone5_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4 $(zone 0.5 0.5 0.1)"
+  [deep_long3_zone8_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4 $(zone 0.5 0.8 0.1)"
+  [deep_long3_zone12_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4 $(zone 0.5 1.2 0.1)"
   [base_p19]="$d03 $p19"
   [shallow_p19]="$shallow $p19"
   [shallow_dt2_p19]="$shallow $p19 --set time_step.steps_per_contact=40"
@@ -75,7 +85,9 @@ declare -A bed_of=([base_p19]=base [base_dt2]=base [base_dt4]=base [base_dt_rayl
                    [shallow_wide2_p19]=shallow_wide2 [deep_p4]=deep
                    [deep_wide2_p4]=deep_wide2 [deep_long_p4]=deep_long
                    [deep_long2_p4]=deep_long2 [deep_long3_p4]=deep_long3
-                   [deep_long3_gap_p4]=deep_long3 [deep_long3_p19]=deep_long3)
+                   [deep_long3_gap_p4]=deep_long3 [deep_long3_p19]=deep_long3
+                   [deep_long3_zone5_p4]=deep_long3 [deep_long3_zone8_p4]=deep_long3
+                   [deep_long3_zone12_p4]=deep_long3)
 done_pass() {
   [[ -f "$1" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$1','r') else 1)"
 }
@@ -84,7 +96,7 @@ all="$all shallow_wide2 shallow_wide2_p19 shallow_long shallow_wide shallow_seed
 all="$all base_probe_dt shallow_probe_dt shallow_long_probe_dt base_approach1um deep base_seed2"
 for name in ${VARIANTS:-$all}; do
   for seed in ${SEEDS:-none}; do
-    args="$l08 ${variants[$name]}"
+    args="$l08 $nozone ${variants[$name]}"
     suffix=""
     if [[ $seed != none ]]; then
       args="$args --set seed=$seed"

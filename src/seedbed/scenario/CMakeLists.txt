@@ -1,6 +1,6 @@
 # Sources of seedbed::scenario.
 target_sources(seedbed PRIVATE run_context.cc scene.cc)
-target_sources(seedbed PRIVATE bed.cc bin.cc compaction.cc surface.cc window.cc)
+target_sources(seedbed PRIVATE active_zone.cc bed.cc bin.cc compaction.cc surface.cc window.cc)
 target_sources(seedbed PRIVATE sweep.cc plots.cc)
 
 # `seedbed compact --plot` and `seedbed sweep --plot` (scenario/plots.h).

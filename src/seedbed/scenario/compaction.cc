@@ -1,6 +1,7 @@
 #include "seedbed/scenario/compaction.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -165,6 +166,7 @@ CompactionOptions CompactionOptions::FromConfig(const Config& root) {
   o.window.smooth_s = w.NonNegative("smooth_s", o.window.smooth_s);
   o.window.band_sigmas = w.Positive("band_sigmas", o.window.band_sigmas);
   o.window.band_fraction = w.NonNegative("band_fraction", o.window.band_fraction);
+  o.active_zone = ActiveZoneOptions::FromConfig(root);
   return o;
 }
 
@@ -224,6 +226,7 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
   }
   const double R = 0.5 * opt.roller.diameter;
   opt.roller.CheckBedLength(bin.length);
+  opt.active_zone.Check(R, 0.5 * opt.probes.diameter);
 
   bin.AddWalls(*scene);
   dynamics::World& world = scene->world();
@@ -276,6 +279,7 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
     g.WriteVector("probe_x", result.probe_x_m);
     g.WriteVector("probe_y", result.probe_y_m);
     g.WriteVector("probe_surface", result.probe_surface_m);
+    g.SetAttribute("free_fraction_pass", result.free_fraction_pass);
   };
 
   // A checkpoint of the probe phase holds that phase's time step; the run continues with it.
@@ -290,6 +294,9 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
     result.probe_x_m = g.ReadVector<double>("probe_x");
     result.probe_y_m = g.ReadVector<double>("probe_y");
     result.probe_surface_m = g.ReadVector<double>("probe_surface");
+    if (g.HasAttribute("free_fraction_pass")) {
+      result.free_fraction_pass = g.Attribute<double>("free_fraction_pass");
+    }
   });
   if (!context.resumed()) {
     io::ReadCheckpoint(bed_path, world, {}, {.restore_clock = false, .same_geometry = false});
@@ -313,9 +320,40 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
     }
   };
 
+  // The active zone (scenario/active_zone.h), set before every step from the positions the
+  // roller and the probes take in it.
+  ActiveZone zone;
+  auto roller_zone = [&](dynamics::World& w) {
+    if (!opt.active_zone.enabled) return true;
+    const double x = roller_motion.PositionAt(w.time()).x();
+    const std::array<double, 2> iv{x - opt.active_zone.roller_behind,
+                                   x + opt.active_zone.roller_ahead};
+    zone.Apply(w, {&iv, 1});
+    return true;
+  };
+  auto probe_zone = [&](dynamics::World& w) {
+    if (!opt.active_zone.enabled) return true;
+    std::vector<std::array<double, 2>> ivs;
+    for (const double x : result.probe_x_m) {
+      ivs.push_back({x - opt.active_zone.probe_reach, x + opt.active_zone.probe_reach});
+    }
+    zone.Apply(w, ivs);
+    return true;
+  };
+  auto report_zone = [&](const char* phase_name) {
+    if (!opt.active_zone.enabled) return 1.0;
+    const double f = zone.MeanFreeFraction();
+    log::Info("compact: active zone: ", 100 * f, " % of the clumps free on average in the ",
+              phase_name);
+    zone.Reset();
+    return f;
+  };
+
   bool running = true;
   if (phase == 0) {
-    running = context.Advance(t_pass + opt.probes.settle, "compact: roller pass");
+    roller_zone(world);
+    running = context.Advance(t_pass + opt.probes.settle, "compact: roller pass", roller_zone);
+    result.free_fraction_pass = report_zone("roller phase");
     if (running) {
       roller_series();
       result.window = DetectContactWindow(result.time_s, result.Fn_N, opt.window);
@@ -378,7 +416,9 @@ CompactionResult RunCompaction(const Config& root, const std::string& bed_path, 
   }
   if (running && phase == 1) {
     const double t_end = t_probe + (opt.probes.clearance + opt.probes.depth) / opt.probes.speed;
-    running = context.Advance(t_end, "compact: probes");
+    probe_zone(world);
+    running = context.Advance(t_end, "compact: probes", probe_zone);
+    result.free_fraction_probes = report_zone("probe phase");
     if (running) phase = 2;
   }
   context.Finish(phase == 2);
@@ -468,6 +508,8 @@ void WriteCompactionResult(io::Group& g, const CompactionResult& r) {
   g.SetAttribute("SC_mean_kPa", r.SC_mean_kPa);
   g.SetAttribute("SC_std_kPa", r.SC_std_kPa);
   g.SetAttribute("probe_dt_s", r.probe_dt_s);
+  g.SetAttribute("free_fraction_pass", r.free_fraction_pass);
+  g.SetAttribute("free_fraction_probes", r.free_fraction_probes);
   g.SetAttribute("clumps", static_cast<std::int64_t>(r.clumps));
   g.SetAttribute("spheres", static_cast<std::int64_t>(r.spheres));
   g.SetAttribute("steps", r.steps);
@@ -514,6 +556,10 @@ CompactionResult ReadCompactionResult(const io::Group& g) {
   r.SC_std_kPa = g.Attribute<double>("SC_std_kPa");
   if (g.HasAttribute("probe_dt_s")) {  // absent in files written before the probe-phase step
     r.probe_dt_s = g.Attribute<double>("probe_dt_s");
+  }
+  if (g.HasAttribute("free_fraction_pass")) {  // absent in files written before active_zone
+    r.free_fraction_pass = g.Attribute<double>("free_fraction_pass");
+    r.free_fraction_probes = g.Attribute<double>("free_fraction_probes");
   }
   r.clumps = static_cast<int>(g.Attribute<std::int64_t>("clumps"));
   r.spheres = static_cast<int>(g.Attribute<std::int64_t>("spheres"));

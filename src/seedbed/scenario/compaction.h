@@ -24,6 +24,9 @@
 //     settle_s: 0.1        # wait after the roller has left, before the probes start
 //     time_step: pass      # or probe_speed: see below
 //   window: {onset_fraction: 0.05, smooth_s: 0.05, band_sigmas: 3, band_fraction: 0.05}
+//   active_zone: {roller_behind_m: 0.5, roller_ahead_m: 0.8, probe_reach_m: 0.1}
+//                        # move only the soil near the roller, then near the probes
+//                        # (scenario/active_zone.h); absent: all of the soil moves
 //
 // Phases: (1) the roller, its bottom at depth h below the bed's surface height (h = 0, see
 // scenario/surface.h), enters from the start wall at speed v while spinning, travels until its
@@ -48,6 +51,7 @@
 
 #include "seedbed/core/config.h"
 #include "seedbed/io/h5.h"
+#include "seedbed/scenario/active_zone.h"
 #include "seedbed/scenario/window.h"
 
 namespace seedbed::scenario {
@@ -84,7 +88,8 @@ struct CompactionOptions {
   RollerOptions roller;
   ProbeOptions probes;
   WindowOptions window;
-  // Reads roller, probes and window from the config root.
+  ActiveZoneOptions active_zone;
+  // Reads roller, probes, window and active_zone from the config root.
   static CompactionOptions FromConfig(const Config& root);
 };
 
@@ -112,6 +117,10 @@ struct CompactionResult {
   double SC_mean_kPa = 0;                          // mean of SC_probe
   double SC_std_kPa = 0;                           // standard deviation of SC_probe
   double probe_dt_s = 0;                           // time step of the probe phase
+  // Mean fraction of the clumps free to move in the roller phase and in the probe phase
+  // (active_zone; 1 without it).
+  double free_fraction_pass = 1;
+  double free_fraction_probes = 1;
   bool stopped = false;  // interrupted (Ctrl-C): only the checkpoint was written, no result
   // Cost.
   int clumps = 0;

@@ -115,5 +115,49 @@ TEST(CompactResume, CtrlCInTheProbePhaseThenResumeGivesTheBitsOfAnUninterruptedP
   EXPECT_GT(b.wall_s, 0);
 }
 
+// With the active zone (scenario/active_zone.h) the held clumps are not in the checkpoint; the
+// resumed run sets the zone again from the same state, so it continues bit for bit.
+TEST(CompactResume, CtrlCThenResumeWithTheActiveZoneGivesTheBitsOfAnUninterruptedPass) {
+  TempDir dir;
+  const std::string config = dir.File("compact.yaml");
+  seedbed::testing::WriteText(
+      config,
+      std::string(seedbed::testing::kTinyCompaction) +
+          "active_zone: {roller_behind_m: 0.1, roller_ahead_m: 0.2, probe_reach_m: 0.05}\n");
+  const std::string bed = seedbed::testing::TinyBed();
+  const std::vector<std::string> args = {
+      "compact", config, "--bed",     bed, "--speed", "1.5",
+      "--depth", "20",   "--threads", "1", "--set",   "output.checkpoint_interval_s=0.01"};
+  std::vector<std::string> whole_args = args;
+  const std::string whole = dir.File("whole.h5");
+  whole_args.insert(whole_args.end(), {"--out", whole});
+  const auto r = RunSeedbed(whole_args, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("active zone: "), std::string::npos) << r.err;
+
+  const std::string out = dir.File("resumed.h5");
+  const std::string checkpoint = dir.File("resumed.checkpoint.h5");
+  std::vector<std::string> stop_args = args;
+  stop_args.insert(stop_args.end(), {"--out", out});
+  const auto run = seedbed::testing::InterruptSeedbed(
+      stop_args, dir.File("stopped.txt"), [&] { return CheckpointPhase(checkpoint) >= 0; }, 30);
+  ASSERT_TRUE(run.ready) << "no checkpoint within 30 s\n" << run.log;
+  ASSERT_EQ(run.exit_code, 0) << run.log;
+  ASSERT_FALSE(fs::exists(out) && io::H5File::OpenRead(out).Exists("compaction"))
+      << "the pass finished before the signal:\n"
+      << run.log;
+  std::vector<std::string> resume_args = args;
+  resume_args.insert(resume_args.end(), {"--out", out, "--resume"});
+  const auto resumed = RunSeedbed(resume_args, dir.path());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming from"), std::string::npos) << resumed.err;
+  const PassState a = Read(whole), b = Read(out);
+  ASSERT_FALSE(a.probe_force.empty());
+  EXPECT_EQ(a.fn, b.fn);
+  EXPECT_EQ(a.probe_force, b.probe_force);
+  EXPECT_EQ(a.sc, b.sc);
+  EXPECT_EQ(a.steps, b.steps);
+}
+
 }  // namespace
 }  // namespace seedbed::scenario

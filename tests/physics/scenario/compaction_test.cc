@@ -32,16 +32,33 @@ using seedbed::testing::TinySweep;
 
 // The /compaction group of a pass file as docs/scenario.md documents it: attributes, then
 // datasets. A dataset or attribute added to WriteCompactionResult must be added here and there.
-const std::vector<std::string> kCompactionAttributes = {
-    "speed_mps",     "depth_mm",    "surface_height_m",
-    "slice_width_m", "force_scale", "Fn0_N",
-    "Fn0_std_N",     "draught_N",   "Fn_slope_N_per_m",
-    "Fn_rise",       "Fn_rise_se",  "t0_s",
-    "t1_s",          "t2_s",        "t3_s",
-    "SC_kPa",        "SC_mean_kPa", "SC_std_kPa",
-    "probe_dt_s",    "clumps",      "spheres",
-    "steps",         "wall_s",      "sphere_steps_per_s",
-    "description"};
+const std::vector<std::string> kCompactionAttributes = {"speed_mps",
+                                                        "depth_mm",
+                                                        "surface_height_m",
+                                                        "slice_width_m",
+                                                        "force_scale",
+                                                        "Fn0_N",
+                                                        "Fn0_std_N",
+                                                        "draught_N",
+                                                        "Fn_slope_N_per_m",
+                                                        "Fn_rise",
+                                                        "Fn_rise_se",
+                                                        "t0_s",
+                                                        "t1_s",
+                                                        "t2_s",
+                                                        "t3_s",
+                                                        "SC_kPa",
+                                                        "SC_mean_kPa",
+                                                        "SC_std_kPa",
+                                                        "probe_dt_s",
+                                                        "free_fraction_pass",
+                                                        "free_fraction_probes",
+                                                        "clumps",
+                                                        "spheres",
+                                                        "steps",
+                                                        "wall_s",
+                                                        "sphere_steps_per_s",
+                                                        "description"};
 const std::vector<std::string> kCompactionDatasets = {
     "roller/time",  "roller/Fn",    "roller/draught", "roller/x",
     "probes/x",     "probes/y",     "probes/surface", "probes/time",
@@ -240,6 +257,48 @@ TEST(CompactionScenario, InputRecordsThePassTimeStep) {
   EXPECT_NE(report.find("steps per contact"), std::string::npos) << report;
 }
 
+// The active zone (scenario/active_zone.h) moves only the soil near the roller and then near the
+// probes. Held soil is rigid: with the zone ending 50 mm ahead of the tiny roller's front the
+// soil it pushes jams against it and Fn0 more than doubles; 250 mm ahead Fn0 is that of the
+// same pass without the zone (the sweep's 20 mm point) within 10 %, with part of the bed held.
+TEST(CompactionScenario, ActiveZoneMovesOnlyTheSoilNearTheTools) {
+  const SweepResult r = TinySweep();
+  const SweepRow& full = Point(r, 20).row;
+  TempDir dir;
+  auto run = [&](double ahead, const std::string& name) {
+    const std::string config =
+        StrCat(kTinyCompaction, "active_zone: {roller_behind_m: 0.1, roller_ahead_m: ", ahead,
+               ", probe_reach_m: 0.05}\n");
+    const CompactionResult z = RunCompaction(Config::FromString(config, {}, "tiny.yaml"), TinyBed(),
+                                             1.5, 20, dir.File(name), false);
+    std::printf(
+        "active zone %.0f mm ahead: %.1f %% free in the pass, %.1f %% in the probe "
+        "phase; Fn0 %.1f N (without: %.1f N), SC %.1f kPa (without: %.1f kPa)\n",
+        ahead * 1e3, 100 * z.free_fraction_pass, 100 * z.free_fraction_probes, z.Fn0_N, full.Fn0_N,
+        z.SC_kPa, full.SC_kPa);
+    EXPECT_GT(z.SC_kPa, 0);
+    EXPECT_TRUE(std::isfinite(z.SC_kPa));
+    return z;
+  };
+  const CompactionResult near = run(0.1, "near.h5");
+  const CompactionResult far = run(0.3, "far.h5");
+  EXPECT_GT(near.Fn0_N, 1.5 * full.Fn0_N);
+  EXPECT_NEAR(far.Fn0_N, full.Fn0_N, 0.1 * full.Fn0_N);
+  EXPECT_GT(near.free_fraction_pass, 0.3);
+  EXPECT_LT(near.free_fraction_pass, 0.7);
+  EXPECT_GT(far.free_fraction_pass, near.free_fraction_pass);
+  EXPECT_LT(far.free_fraction_pass, 0.95);
+  EXPECT_GT(far.free_fraction_probes, 0.1);
+  EXPECT_LT(far.free_fraction_probes, 0.9);
+  const CompactionResult back =
+      ReadCompactionResult(io::H5File::OpenRead(dir.File("far.h5")).OpenGroup("compaction"));
+  EXPECT_EQ(back.free_fraction_pass, far.free_fraction_pass);
+  EXPECT_EQ(back.free_fraction_probes, far.free_fraction_probes);
+  // Without the zone every clump is free.
+  io::H5File f = io::H5File::OpenRead(r.paths.PassFile(Point(r, 20).name));
+  EXPECT_EQ(f.OpenGroup("compaction").Attribute<double>("free_fraction_pass"), 1.0);
+}
+
 // Bad input stops with a clear message before any simulation: no output file is created and
 // the call returns at once.
 class CompactionErrors : public ::testing::Test {
@@ -279,6 +338,17 @@ TEST_F(CompactionErrors, BedFromAnotherConfig) {
   std::string wider = kTinyCompaction;
   wider.replace(wider.find("width_m: 0.07"), 13, "width_m: 0.08");
   ExpectStops(TinyBed(), 1.0, 20, "bed.width_m = 0.07 there, 0.08 in tiny.yaml", wider);
+}
+
+TEST_F(CompactionErrors, ActiveZoneTooSmallForTheTools) {
+  // The tiny roller's radius is 0.05 m: the zone must reach 0.1 m either side of its axis.
+  ExpectStops(TinyBed(), 1.0, 20,
+              "active_zone: roller_ahead_m = 0.08 m and roller_behind_m = 0.5 m must both be at "
+              "least the roller radius + 0.05 m (0.1 m)",
+              std::string(kTinyCompaction) + "active_zone: {roller_ahead_m: 0.08}\n");
+  ExpectStops(TinyBed(), 1.0, 20,
+              "active_zone: probe_reach_m = 0.01 m must be at least the probe radius + 0.02 m",
+              std::string(kTinyCompaction) + "active_zone: {probe_reach_m: 0.01}\n");
 }
 
 TEST_F(CompactionErrors, NotABedFile) {

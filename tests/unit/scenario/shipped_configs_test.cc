@@ -1,6 +1,7 @@
 // The shipped scenario configs (configs/*.yaml): the default slice has the paper's bin length and
-// depth, and configs/slice_short.yaml and configs/full_bin.yaml are the same soil, roller and
-// probes with only the bin's size changed, so results on them compare with the default's.
+// depth and the measured active zone, and configs/slice_short.yaml and configs/full_bin.yaml are
+// the same soil, roller and probes with only the bin's size changed (and the short slice without
+// the zone, as its published results ran), so results on them compare with the default's.
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
@@ -8,6 +9,7 @@
 #include <string>
 
 #include "seedbed/core/config.h"
+#include "seedbed/scenario/active_zone.h"
 
 namespace seedbed {
 namespace {
@@ -48,13 +50,20 @@ TEST(ShippedConfigs, TheDefaultSliceHasThePapersLengthAndDepth) {
   EXPECT_DOUBLE_EQ(bed.Require<double>("depth_m"), 0.4);
   EXPECT_DOUBLE_EQ(bed.Require<double>("width_m"), 0.07);
   EXPECT_EQ(slice.Child("probes").Require<int>("count"), 4);
+  // The zone docs/convergence.md measured ("The active zone").
+  const scenario::ActiveZoneOptions zone = scenario::ActiveZoneOptions::FromConfig(slice);
+  EXPECT_TRUE(zone.enabled);
+  EXPECT_DOUBLE_EQ(zone.roller_behind, 0.5);
+  EXPECT_DOUBLE_EQ(zone.roller_ahead, 0.8);
+  EXPECT_DOUBLE_EQ(zone.probe_reach, 0.1);
 }
 
 TEST(ShippedConfigs, TheShortSliceDiffersFromTheDefaultOnlyInLength) {
   const Config slice = Config::LoadFile(Shipped("slice.yaml"));
   const Config short_slice = Config::LoadFile(Shipped("slice_short.yaml"));
   EXPECT_DOUBLE_EQ(short_slice.Child("bed").Require<double>("length_m"), 0.8);
-  ExpectSameExcept(slice.Node(), short_slice.Node(), "", {"bed.length_m"});
+  ExpectSameExcept(slice.Node(), short_slice.Node(), "", {"bed.length_m", "active_zone.enabled"});
+  EXPECT_FALSE(scenario::ActiveZoneOptions::FromConfig(short_slice).enabled);
 }
 
 TEST(ShippedConfigs, TheFullBinDiffersFromTheDefaultOnlyInTheBinAndTheProbes) {
