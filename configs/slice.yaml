@@ -6,7 +6,8 @@
 # width gives the same Fn at the same roller positions; and Fn rises along the travel, so Fn0
 # grows with the length: 0.8 m of bed (configs/slice_short.yaml, the default until then and four
 # times cheaper) gives 30 % less Fn0 at h = 120 mm than 3 m, 1.6 m 7 % less. The paper's full
-# bin is configs/full_bin.yaml.
+# bin is configs/full_bin.yaml. Only the soil near the roller, and then near the probes, moves
+# (active_zone below): a pass at h = 120 mm took 11 minutes on two cores instead of 24.
 #   seedbed bed configs/slice.yaml --out out/slice/bed.h5
 #   seedbed compact configs/slice.yaml --bed out/slice/bed.h5 --speed 1.0 --depth 40 --out out/slice/pass.h5
 seed: 1
@@ -40,3 +41,9 @@ roller: {diameter_m: 0.23, length_m: 1.1, rpm: 175, sense: rolling, material: st
 # on a slice twice as wide within its standard error (docs/convergence.md, "Width and probe
 # spacing").
 probes: {count: 4, diameter_m: 0.012, tip_angle_deg: 30, speed_mps: 0.05, depth_m: 0.1}
+# The active zone (scenario/active_zone.h): the soil moves from 0.5 m behind the roller's axis to
+# 0.8 m ahead of it during the pass, and within 0.1 m of a probe during the probe phase; the rest
+# is held. On the seed-8 bed at h = 120 mm it changed Fn by -0.7 % over x = 0.45-2.45 m, where a
+# zone ending 0.5 m ahead raised it by 3.1 %; at h = 40 mm Fn0 by +0.4 % (docs/convergence.md,
+# "The active zone"). --set active_zone.enabled=false moves all of the soil.
+active_zone: {roller_behind_m: 0.5, roller_ahead_m: 0.8, probe_reach_m: 0.1}
