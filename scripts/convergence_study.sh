@@ -70,6 +70,9 @@ declare -A variants=(
   [deep_long3_zone5_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4 $(zone 0.5 0.5 0.1)"
   [deep_long3_zone8_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4 $(zone 0.5 0.8 0.1)"
   [deep_long3_zone12_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4 $(zone 0.5 1.2 0.1)"
+  # ... and the default's 0.8 m ahead with 1.0 m behind, or with 0.2 m round the probes.
+  [deep_long3_zone8b10_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4 $(zone 1.0 0.8 0.1)"
+  [deep_long3_zone8r20_p4]="--set bed.depth_m=0.4 --set bed.length_m=3.0 --set probes.count=4 $(zone 0.5 0.8 0.2)"
   [base_p19]="$d03 $p19"
   [shallow_p19]="$shallow $p19"
   [shallow_dt2_p19]="$shallow $p19 --set time_step.steps_per_contact=40"
@@ -87,7 +90,8 @@ declare -A bed_of=([base_p19]=base [base_dt2]=base [base_dt4]=base [base_dt_rayl
                    [deep_long2_p4]=deep_long2 [deep_long3_p4]=deep_long3
                    [deep_long3_gap_p4]=deep_long3 [deep_long3_p19]=deep_long3
                    [deep_long3_zone5_p4]=deep_long3 [deep_long3_zone8_p4]=deep_long3
-                   [deep_long3_zone12_p4]=deep_long3)
+                   [deep_long3_zone12_p4]=deep_long3 [deep_long3_zone8b10_p4]=deep_long3
+                   [deep_long3_zone8r20_p4]=deep_long3)
 done_pass() {
   [[ -f "$1" ]] && /usr/bin/python3 -c "import h5py,sys; sys.exit(0 if 'compaction' in h5py.File('$1','r') else 1)"
 }

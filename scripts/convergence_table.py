@@ -103,7 +103,7 @@ for path in sorted(glob.glob(f"{out}/*_s[0-9]*.h*.h5")):
     row["density"] = row["phi"] = None
     # The bed of the variant, or of the variant it derives from (deep_p4 runs on deep's beds,
     # deep_long3_gap_p4 on deep_long3's).
-    for bed_name in (name, re.sub(r"_p\d+$", "", name), re.sub(r"_(gap|zone\d+)(_p\d+)?$", "", name)):
+    for bed_name in (name, re.sub(r"_p\d+$", "", name), re.sub(r"_(gap|zone[0-9br]+)(_p\d+)?$", "", name)):
         try:
             with h5py.File(f"{out}/{bed_name}_s{seed}.bed.h5", "r") as b:
                 attrs = b["extra/scenario/bed"].attrs
