@@ -77,21 +77,16 @@ void World::SetFrozen(std::span<const std::uint8_t> frozen) {
   if (!frozen.empty() && frozen.size() != n) {
     throw InternalError("World::SetFrozen: one flag per clump");
   }
-  std::int64_t count = 0;
-  for (const std::uint8_t f : frozen) count += f ? 1 : 0;
-  if (count == 0) {
-    frozen_.clear();
-    sphere_frozen_.clear();
-    num_frozen_ = 0;
-    return;
-  }
   if (frozen_.empty()) {
     frozen_.assign(n, 0);
     sphere_frozen_.assign(store_.NumSpheres(), 0);
   }
-  // Called at every step as a zone moves: only the clumps that change are touched.
-  for (std::size_t i = 0; i < n; ++i) {
+  // Called at every step as a zone moves: only the clumps that change are touched, and the
+  // count comes from the same walk.
+  std::int64_t count = 0;
+  for (std::size_t i = 0; i < frozen.size(); ++i) {
     const std::uint8_t f = frozen[i] ? 1 : 0;
+    count += f;
     if (f == frozen_[i]) continue;
     frozen_[i] = f;
     if (f) {
@@ -102,6 +97,10 @@ void World::SetFrozen(std::span<const std::uint8_t> frozen) {
     for (int s = store_.first_sphere[i]; s < store_.first_sphere[i + 1]; ++s) sphere_frozen_[s] = f;
   }
   num_frozen_ = count;
+  if (count == 0) {  // none held: the step takes its unflagged path
+    frozen_.clear();
+    sphere_frozen_.clear();
+  }
 }
 
 void World::RemoveClumps(const std::function<bool(int)>& remove) {

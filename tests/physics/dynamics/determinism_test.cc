@@ -9,6 +9,7 @@
 
 #include "seedbed/core/rng.h"
 #include "seedbed/io/checkpoint.h"
+#include "tests/fixtures/falling_bed.h"
 #include "tests/fixtures/world_fixtures.h"
 
 namespace seedbed {
@@ -16,72 +17,13 @@ namespace {
 
 using testing::SpringDashpot;
 
-struct Bed {
-  SpringDashpot model;
-  std::unique_ptr<dynamics::World> world;
-};
+using Bed = testing::FallingBed;
+using testing::SameBits;
 
-// About 400 (or `count`) two- and three-sphere clumps dropped into a box periodic along y; with
-// two materials the clumps alternate between them (three interaction classes, one law).
+// About 400 (or `count`) clumps falling into a box periodic along y (tests/fixtures/
+// falling_bed.h), from seed 42; with two materials three interaction classes, one law.
 std::unique_ptr<Bed> MakeBed(bool partial_rebuild = true, int count = 400, int materials = 1) {
-  auto bed = std::make_unique<Bed>();
-  bed->model.kn = 2e3;
-  bed->model.cn = 0.3;
-  bed->model.kt = 1e3;
-  bed->model.ct = 0.1;
-  bed->model.mu = 0.4;
-  dynamics::WorldOptions o =
-      testing::BoxOptions(2e-5, Vec3(-0.01, 0, -0.01), Vec3(0.11, 0.06, 0.3 + 0.011 * count / 28));
-  o.periodic = {1, 0.0, 0.06};
-  o.skin = 0.001;
-  o.proxy_slack = 0.001;
-  o.partial_rebuild = partial_rebuild;
-  dynamics::ContactSetup setup = testing::SingleMaterialSetup(&bed->model);
-  if (materials == 2) {
-    setup.materials.push_back({"clay", 2600, 2.56e6, 0.28});
-    setup.classes.num_materials = 2;
-    setup.classes.cls = {0, 1, 1, 2};
-    setup.models = {&bed->model, &bed->model, &bed->model};
-    setup.class_names = {"soil-soil", "soil-clay", "clay-clay"};
-  }
-  bed->world = std::make_unique<dynamics::World>(o, setup);
-  geometry::Geometry floor = testing::FloorPlane();
-  bed->world->AddGeometry(floor);
-  for (int side = 0; side < 2; ++side) {
-    geometry::Geometry wall;
-    wall.name = side ? "wall+" : "wall-";
-    wall.shape = geometry::Shape::Plane();
-    wall.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3(side ? -1 : 1, 0, 0));
-    wall.motion = geometry::Motion(Vec3(side ? 0.1 : 0.0, 0, 0));
-    bed->world->AddGeometry(wall);
-  }
-  Rng rng(42);
-  for (int i = 0; i < count; ++i) {
-    particles::ClumpSpec c;
-    const int k = 2 + static_cast<int>(rng.Index(2));
-    for (int s = 0; s < k; ++s) {
-      c.sphere_centres.push_back(Vec3(0.003 * (s - 0.5 * (k - 1)), rng.Uniform(-1e-3, 1e-3), 0));
-      c.sphere_radii.push_back(rng.Uniform(0.0025, 0.004));
-    }
-    c.mass = 2600 * k * 4.0 / 3.0 * kPi * std::pow(0.0032, 3);
-    c.inertia = c.mass * 1e-5 * Vec3(1, 2.0 + k, 2.2 + k);
-    c.position =
-        Vec3(0.008 + 0.012 * (i % 7), 0.005 + 0.0125 * ((i / 7) % 4), 0.006 + 0.011 * (i / 28));
-    c.velocity = Vec3(rng.Uniform(-0.2, 0.2), rng.Uniform(-0.2, 0.2), -1.0);
-    c.orientation = Quat(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()).normalized();
-    c.material = i % materials;
-    bed->world->AddClump(c);
-  }
-  return bed;
-}
-
-bool SameBits(const particles::ParticleStore& a, const particles::ParticleStore& b) {
-  if (a.NumClumps() != b.NumClumps()) return false;
-  const std::size_t n = a.NumClumps();
-  return std::memcmp(a.position.data(), b.position.data(), n * sizeof(Vec3)) == 0 &&
-         std::memcmp(a.velocity.data(), b.velocity.data(), n * sizeof(Vec3)) == 0 &&
-         std::memcmp(a.angular_momentum.data(), b.angular_momentum.data(), n * sizeof(Vec3)) == 0 &&
-         std::memcmp(a.orientation.data(), b.orientation.data(), n * sizeof(Quat)) == 0;
+  return testing::MakeFallingBed(count, 42, partial_rebuild, materials);
 }
 
 TEST(Determinism, OneAndTwoThreadsGiveTheSameBits) {

@@ -8,7 +8,7 @@
 #include <memory>
 #include <vector>
 
-#include "seedbed/core/rng.h"
+#include "tests/fixtures/falling_bed.h"
 #include "tests/fixtures/world_fixtures.h"
 
 namespace seedbed {
@@ -16,62 +16,12 @@ namespace {
 
 using testing::SpringDashpot;
 
-struct Bed {
-  SpringDashpot model;
-  std::unique_ptr<dynamics::World> world;
-};
+using Bed = testing::FallingBed;
+using testing::SameBits;
 
-// About 600 two- and three-sphere clumps dropped into a box 0.1 m long (x), periodic along y,
-// with a tangential spring in every contact (history that a frozen interval must keep).
-std::unique_ptr<Bed> MakeBed(int count = 600) {
-  auto bed = std::make_unique<Bed>();
-  bed->model.kn = 2e3;
-  bed->model.cn = 0.3;
-  bed->model.kt = 1e3;
-  bed->model.ct = 0.1;
-  bed->model.mu = 0.4;
-  dynamics::WorldOptions o =
-      testing::BoxOptions(2e-5, Vec3(-0.01, 0, -0.01), Vec3(0.11, 0.06, 0.3 + 0.011 * count / 28));
-  o.periodic = {1, 0.0, 0.06};
-  o.skin = 0.001;
-  o.proxy_slack = 0.001;
-  bed->world = std::make_unique<dynamics::World>(o, testing::SingleMaterialSetup(&bed->model));
-  bed->world->AddGeometry(testing::FloorPlane());
-  for (int side = 0; side < 2; ++side) {
-    geometry::Geometry wall;
-    wall.name = side ? "wall+" : "wall-";
-    wall.shape = geometry::Shape::Plane();
-    wall.orientation = Quat::FromTwoVectors(Vec3::UnitZ(), Vec3(side ? -1 : 1, 0, 0));
-    wall.motion = geometry::Motion(Vec3(side ? 0.1 : 0.0, 0, 0));
-    bed->world->AddGeometry(wall);
-  }
-  Rng rng(7);
-  for (int i = 0; i < count; ++i) {
-    particles::ClumpSpec c;
-    const int k = 2 + static_cast<int>(rng.Index(2));
-    for (int s = 0; s < k; ++s) {
-      c.sphere_centres.push_back(Vec3(0.003 * (s - 0.5 * (k - 1)), rng.Uniform(-1e-3, 1e-3), 0));
-      c.sphere_radii.push_back(rng.Uniform(0.0025, 0.004));
-    }
-    c.mass = 2600 * k * 4.0 / 3.0 * kPi * std::pow(0.0032, 3);
-    c.inertia = c.mass * 1e-5 * Vec3(1, 2.0 + k, 2.2 + k);
-    c.position =
-        Vec3(0.008 + 0.012 * (i % 7), 0.005 + 0.0125 * ((i / 7) % 4), 0.006 + 0.011 * (i / 28));
-    c.velocity = Vec3(rng.Uniform(-0.2, 0.2), rng.Uniform(-0.2, 0.2), -1.0);
-    c.orientation = Quat(rng.Normal(), rng.Normal(), rng.Normal(), rng.Normal()).normalized();
-    bed->world->AddClump(c);
-  }
-  return bed;
-}
-
-bool SameBits(const particles::ParticleStore& a, const particles::ParticleStore& b) {
-  if (a.NumClumps() != b.NumClumps()) return false;
-  const std::size_t n = a.NumClumps();
-  return std::memcmp(a.position.data(), b.position.data(), n * sizeof(Vec3)) == 0 &&
-         std::memcmp(a.velocity.data(), b.velocity.data(), n * sizeof(Vec3)) == 0 &&
-         std::memcmp(a.angular_momentum.data(), b.angular_momentum.data(), n * sizeof(Vec3)) == 0 &&
-         std::memcmp(a.orientation.data(), b.orientation.data(), n * sizeof(Quat)) == 0;
-}
+// About 600 (or `count`) clumps falling into a box 0.1 m long (x), periodic along y, with a
+// tangential spring in every contact (tests/fixtures/falling_bed.h), from seed 7.
+std::unique_ptr<Bed> MakeBed(int count = 600) { return testing::MakeFallingBed(count, 7); }
 
 // Clumps with their centre beyond x = 0.05 m.
 std::vector<std::uint8_t> RightHalf(const dynamics::World& w) {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,44 @@ int CheckpointPhase(const std::string& path) {
   }
 }
 
+// `args` run twice: uninterrupted into whole.h5, and into resumed.h5 stopped with Ctrl-C once
+// `stop_when(phase of its checkpoint)` holds and then continued with --resume. Checks that the
+// stop came before the result and that the resume took the checkpoint; the logs are returned for
+// the caller's own checks.
+struct WholeAndResumed {
+  std::string whole, resumed;          // the two pass files
+  std::string whole_log, stopped_log;  // stderr of the whole run, the stopped run's log
+};
+WholeAndResumed RunWholeAndResumed(const TempDir& dir, const std::vector<std::string>& args,
+                                   const std::function<bool(int)>& stop_when) {
+  WholeAndResumed out{dir.File("whole.h5"), dir.File("resumed.h5"), {}, {}};
+  std::vector<std::string> whole_args = args;
+  whole_args.insert(whole_args.end(), {"--out", out.whole});
+  const auto r = RunSeedbed(whole_args, dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  out.whole_log = r.err;
+
+  const std::string checkpoint = dir.File("resumed.checkpoint.h5");
+  std::vector<std::string> stop_args = args;
+  stop_args.insert(stop_args.end(), {"--out", out.resumed});
+  const auto run = seedbed::testing::InterruptSeedbed(
+      stop_args, dir.File("stopped.txt"), [&] { return stop_when(CheckpointPhase(checkpoint)); },
+      30);
+  out.stopped_log = run.log;
+  EXPECT_TRUE(run.ready) << "no such checkpoint within 30 s\n" << run.log;
+  EXPECT_EQ(run.exit_code, 0) << run.log;
+  EXPECT_FALSE(fs::exists(out.resumed) && io::H5File::OpenRead(out.resumed).Exists("compaction"))
+      << "the pass finished before the signal:\n"
+      << run.log;
+
+  std::vector<std::string> resume_args = args;
+  resume_args.insert(resume_args.end(), {"--out", out.resumed, "--resume"});
+  const auto resumed = RunSeedbed(resume_args, dir.path());
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming from"), std::string::npos) << resumed.err;
+  return out;
+}
+
 TEST(CompactResume, CtrlCInTheProbePhaseThenResumeGivesTheBitsOfAnUninterruptedPass) {
   TempDir dir;
   const std::string config = dir.File("compact.yaml");
@@ -70,37 +109,16 @@ TEST(CompactResume, CtrlCInTheProbePhaseThenResumeGivesTheBitsOfAnUninterruptedP
                                          "--set",     "output.checkpoint_interval_s=0.01",
                                          "--set",     "probes.time_step=probe_speed"};
 
-  std::vector<std::string> whole_args = args;
-  const std::string whole = dir.File("whole.h5");
-  whole_args.insert(whole_args.end(), {"--out", whole});
-  const auto r = RunSeedbed(whole_args, dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("probe phase time step"), std::string::npos) << r.err;
-
-  const std::string out = dir.File("resumed.h5");
-  const std::string checkpoint = dir.File("resumed.checkpoint.h5");
-  std::vector<std::string> stop_args = args;
-  stop_args.insert(stop_args.end(), {"--out", out});
-  const auto run = seedbed::testing::InterruptSeedbed(
-      stop_args, dir.File("stopped.txt"), [&] { return CheckpointPhase(checkpoint) == 1; }, 30);
-  const std::string& stopped = run.log;
-  ASSERT_TRUE(run.ready) << "no probe-phase checkpoint within 30 s\n" << stopped;
-  ASSERT_EQ(run.exit_code, 0) << stopped;
-  ASSERT_FALSE(fs::exists(out) && io::H5File::OpenRead(out).Exists("compaction"))
-      << "the pass finished before the signal:\n"
-      << stopped;
+  const WholeAndResumed runs = RunWholeAndResumed(dir, args, [](int phase) { return phase == 1; });
+  ASSERT_FALSE(::testing::Test::HasFailure());
+  EXPECT_NE(runs.whole_log.find("probe phase time step"), std::string::npos) << runs.whole_log;
+  const std::string& stopped = runs.stopped_log;
   EXPECT_NE(stopped.find("resume with --resume"), std::string::npos) << stopped;
   EXPECT_EQ(stopped.find("Fn0 ="), std::string::npos) << "a stopped pass reports no result\n"
                                                       << stopped;
   EXPECT_EQ(stopped.find("output: "), std::string::npos) << stopped;
 
-  std::vector<std::string> resume_args = args;
-  resume_args.insert(resume_args.end(), {"--out", out, "--resume"});
-  const auto resumed = RunSeedbed(resume_args, dir.path());
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_NE(resumed.err.find("resuming from"), std::string::npos) << resumed.err;
-
-  const PassState a = Read(whole), b = Read(out);
+  const PassState a = Read(runs.whole), b = Read(runs.resumed);
   EXPECT_NE(a.probe_dt, a.dt) << "the probe phase should run on a step of its own";
   EXPECT_EQ(a.probe_dt, b.probe_dt);
   ASSERT_FALSE(a.probe_force.empty());
@@ -128,30 +146,10 @@ TEST(CompactResume, CtrlCThenResumeWithTheActiveZoneGivesTheBitsOfAnUninterrupte
   const std::vector<std::string> args = {
       "compact", config, "--bed",     bed, "--speed", "1.5",
       "--depth", "20",   "--threads", "1", "--set",   "output.checkpoint_interval_s=0.01"};
-  std::vector<std::string> whole_args = args;
-  const std::string whole = dir.File("whole.h5");
-  whole_args.insert(whole_args.end(), {"--out", whole});
-  const auto r = RunSeedbed(whole_args, dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("active zone: "), std::string::npos) << r.err;
-
-  const std::string out = dir.File("resumed.h5");
-  const std::string checkpoint = dir.File("resumed.checkpoint.h5");
-  std::vector<std::string> stop_args = args;
-  stop_args.insert(stop_args.end(), {"--out", out});
-  const auto run = seedbed::testing::InterruptSeedbed(
-      stop_args, dir.File("stopped.txt"), [&] { return CheckpointPhase(checkpoint) >= 0; }, 30);
-  ASSERT_TRUE(run.ready) << "no checkpoint within 30 s\n" << run.log;
-  ASSERT_EQ(run.exit_code, 0) << run.log;
-  ASSERT_FALSE(fs::exists(out) && io::H5File::OpenRead(out).Exists("compaction"))
-      << "the pass finished before the signal:\n"
-      << run.log;
-  std::vector<std::string> resume_args = args;
-  resume_args.insert(resume_args.end(), {"--out", out, "--resume"});
-  const auto resumed = RunSeedbed(resume_args, dir.path());
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_NE(resumed.err.find("resuming from"), std::string::npos) << resumed.err;
-  const PassState a = Read(whole), b = Read(out);
+  const WholeAndResumed runs = RunWholeAndResumed(dir, args, [](int phase) { return phase >= 0; });
+  ASSERT_FALSE(::testing::Test::HasFailure());
+  EXPECT_NE(runs.whole_log.find("active zone: "), std::string::npos) << runs.whole_log;
+  const PassState a = Read(runs.whole), b = Read(runs.resumed);
   ASSERT_FALSE(a.probe_force.empty());
   EXPECT_EQ(a.fn, b.fn);
   EXPECT_EQ(a.probe_force, b.probe_force);
